@@ -1,0 +1,213 @@
+//! Semantic diagnostics of the check stage, each with a stable code.
+
+use miette::Diagnostic;
+use thiserror::Error;
+
+use crate::source::Span;
+
+/// One problem found while checking a domain or problem.
+#[derive(Clone, Debug, Error, Diagnostic, PartialEq)]
+pub enum CheckError {
+    /// A subtask names a task nothing defines.
+    #[error("unknown task `{name}`")]
+    #[diagnostic(code(htnc::check::unknown_task))]
+    UnknownTask {
+        /// The name.
+        name: String,
+        /// Where it is used.
+        #[label("no operator or method defines this")]
+        span: Span,
+        /// A suggestion or how to fix it.
+        #[help]
+        help: String,
+    },
+    /// A task used or defined with the wrong number of arguments.
+    #[error("`{name}` takes {expected} argument{}, but {found} {} given", if *expected == 1 { "" } else { "s" }, if *found == 1 { "is" } else { "are" })]
+    #[diagnostic(
+        code(htnc::check::arity_mismatch),
+        help("make every use and definition of `{name}` agree on its parameters")
+    )]
+    ArityMismatch {
+        /// The task.
+        name: String,
+        /// Its arity where first defined.
+        expected: usize,
+        /// The arity here.
+        found: usize,
+        /// Where.
+        #[label("{found} here")]
+        span: Span,
+        /// The first definition.
+        #[label("defined with {expected} here")]
+        defined: Span,
+    },
+    /// An operator whose task is not `!`-prefixed.
+    #[error("operator `{name}` must be named `!{name}`")]
+    #[diagnostic(
+        code(htnc::check::operator_name),
+        help("primitive tasks start with `!`: write `(:operator (!{name} …) …)`")
+    )]
+    OperatorName {
+        /// The name.
+        name: String,
+        /// The head's name.
+        #[label("not a primitive task name")]
+        span: Span,
+    },
+    /// A method for a `!`-prefixed task.
+    #[error("method for primitive task `{name}`")]
+    #[diagnostic(
+        code(htnc::check::method_name),
+        help(
+            "`!` marks primitive tasks, which only operators implement; drop the `!` to make it a compound task"
+        )
+    )]
+    MethodName {
+        /// The name.
+        name: String,
+        /// The head's name.
+        #[label("methods decompose compound tasks")]
+        span: Span,
+    },
+    /// Two operators for one primitive task.
+    #[error("operator `{name}` is defined twice")]
+    #[diagnostic(
+        code(htnc::check::duplicate_operator),
+        help("a primitive task has exactly one operator; remove or rename one of them")
+    )]
+    DuplicateOperator {
+        /// The name.
+        name: String,
+        /// The second definition.
+        #[label("defined again here")]
+        span: Span,
+        /// The first definition.
+        #[label("first defined here")]
+        first: Span,
+    },
+    /// A variable in effects, subtasks or a hook call that nothing binds.
+    #[error("variable `?{name}` is not bound here")]
+    #[diagnostic(code(htnc::check::unbound_variable))]
+    UnboundVariable {
+        /// The variable.
+        name: String,
+        /// The use.
+        #[label("{context}")]
+        span: Span,
+        /// Where it occurs.
+        context: String,
+        /// How to fix.
+        #[help]
+        help: String,
+    },
+    /// A call of a hook that is not registered.
+    #[error("unknown hook `{name}`")]
+    #[diagnostic(code(htnc::check::unknown_hook))]
+    UnknownHook {
+        /// The name.
+        name: String,
+        /// The call.
+        #[label("no hook of this name is registered")]
+        span: Span,
+        /// Suggestion.
+        #[help]
+        help: String,
+    },
+    /// A hook called with the wrong number of arguments.
+    #[error("hook `{name}` takes {expected} argument(s), but {found} are given")]
+    #[diagnostic(
+        code(htnc::check::hook_arity),
+        help("see `htnc hooks` for every hook and its arguments")
+    )]
+    HookArity {
+        /// The hook.
+        name: String,
+        /// What it accepts.
+        expected: String,
+        /// What is given.
+        found: usize,
+        /// The call.
+        #[label("called here")]
+        span: Span,
+    },
+    /// A domain with no operators, methods or axioms.
+    #[error("domain `{name}` is empty")]
+    #[diagnostic(
+        code(htnc::check::empty_domain),
+        help(
+            "add operators and methods inside the item list: `(defdomain {name} ((:operator …) (:method …)))`"
+        )
+    )]
+    EmptyDomain {
+        /// The domain.
+        name: String,
+        /// Its form.
+        #[label("no operators, methods or axioms")]
+        span: Span,
+    },
+    /// A predicate no fact, axiom or effect can make true.
+    #[error("predicate `{name}`/{arity} can never hold")]
+    #[diagnostic(code(htnc::check::undefined_predicate), severity(Warning))]
+    UndefinedPredicate {
+        /// The predicate.
+        name: String,
+        /// Its arity.
+        arity: usize,
+        /// A use.
+        #[label("no fact, axiom head or add effect has this predicate")]
+        span: Span,
+        /// Suggestion.
+        #[help]
+        help: String,
+    },
+    /// A problem for a domain that is not among the files checked.
+    #[error("problem `{problem}` is for domain `{name}`, which is not given")]
+    #[diagnostic(code(htnc::check::unknown_domain))]
+    UnknownDomain {
+        /// The problem.
+        problem: String,
+        /// The domain named.
+        name: String,
+        /// Where.
+        #[label("no such domain")]
+        span: Span,
+        /// Suggestion.
+        #[help]
+        help: String,
+    },
+    /// A problem fact or task that is not ground.
+    #[error("problem {what} must be ground")]
+    #[diagnostic(
+        code(htnc::check::not_ground),
+        help(
+            "facts and top-level tasks take constants only: replace the variable or hook call by a value"
+        )
+    )]
+    NotGround {
+        /// "facts" or "tasks".
+        what: &'static str,
+        /// The offending term.
+        #[label("not a constant")]
+        span: Span,
+    },
+    /// The same variable bound twice in one `forall` list.
+    #[error("variable `?{name}` is listed twice")]
+    #[diagnostic(
+        code(htnc::check::duplicate_variable),
+        help("list each variable of a `forall` once")
+    )]
+    DuplicateVariable {
+        /// The variable.
+        name: String,
+        /// The second listing.
+        #[label("again here")]
+        span: Span,
+    },
+}
+
+impl CheckError {
+    /// True for diagnostics that do not stop compilation.
+    pub fn is_warning(&self) -> bool {
+        matches!(self, CheckError::UndefinedPredicate { .. })
+    }
+}

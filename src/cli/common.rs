@@ -1,0 +1,66 @@
+//! What several subcommands share: reading files, printing diagnostics, output formats.
+
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+use htnc::diagnostics::{Style, render};
+use htnc::{Hooks, Loaded, Source};
+
+use super::CliError;
+
+/// Output formats.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Format {
+    /// Readable text.
+    Text,
+    /// JSON.
+    Json,
+    /// Graphviz DOT.
+    Dot,
+}
+
+/// Reads a file as a source named by the path as given.
+pub fn read(path: &Path) -> Result<Source, CliError> {
+    Source::read(path).map_err(|source| CliError::Io {
+        path: path.display().to_string(),
+        source,
+    })
+}
+
+/// Loads files with the built-in hooks.
+pub fn load(paths: &[PathBuf]) -> Result<Loaded, CliError> {
+    let sources = paths
+        .iter()
+        .map(|p| read(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(htnc::load(sources, &Hooks::builtin()))
+}
+
+/// The style for stderr: fancy on a terminal, plain when piped.
+pub fn style() -> Style {
+    if std::io::stderr().is_terminal() {
+        Style {
+            fancy: true,
+            width: 100,
+        }
+    } else {
+        Style::PLAIN
+    }
+}
+
+/// Prints every diagnostic to stderr; returns whether any was an error.
+pub fn report(loaded: &Loaded) -> bool {
+    let style = style();
+    for (i, d) in &loaded.diagnostics {
+        eprint!("{}", render(d, &loaded.sources[*i], style));
+    }
+    loaded.has_errors()
+}
+
+/// Pretty JSON with a final newline.
+pub fn json(value: &impl serde::Serialize) -> String {
+    let mut s =
+        serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    s.push('\n');
+    s
+}

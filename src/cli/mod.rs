@@ -1,0 +1,55 @@
+//! Subcommands, each a small struct with `run`.
+
+mod check;
+mod common;
+mod compile;
+mod hooks;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// htnc: one HTN domain source for planning and for explaining observed actions.
+#[derive(Parser)]
+#[command(name = "htnc", version, about, long_about = None)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Check domain and problem files and report every diagnostic.
+    Check(check::Check),
+    /// Compile a domain and dump its planner or CAUSES table.
+    Compile(compile::Compile),
+    /// List the built-in hooks.
+    Hooks(hooks::HooksCmd),
+}
+
+/// A failure that is not a diagnostic of the input (unreadable file, bad output path).
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The path as given.
+        path: String,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Arguments that do not fit together.
+    #[error("{0}")]
+    Usage(String),
+}
+
+impl Cli {
+    /// Runs the chosen subcommand.
+    pub fn run(self) -> Result<ExitCode, CliError> {
+        match self.command {
+            Command::Check(c) => c.run(),
+            Command::Compile(c) => c.run(),
+            Command::Hooks(c) => c.run(),
+        }
+    }
+}

@@ -1,0 +1,121 @@
+//! One error type over every phase, and deterministic rendering of diagnostics.
+
+use miette::{Diagnostic, GraphicalReportHandler, GraphicalTheme};
+use thiserror::Error;
+
+use crate::causes::CausesError;
+use crate::check::CheckError;
+use crate::logic::EvalError;
+use crate::source::Source;
+use crate::syntax::SyntaxError;
+
+/// A diagnostic from any phase.
+#[derive(Clone, Debug, Error, Diagnostic, PartialEq)]
+pub enum HtncError {
+    /// Reading the text.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Syntax(#[from] SyntaxError),
+    /// Checking names, arities, bindings.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Check(#[from] CheckError),
+    /// Inverting methods for EXPLAIN.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Causes(#[from] CausesError),
+    /// Evaluating conditions.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Eval(#[from] EvalError),
+}
+
+impl HtncError {
+    /// True for warnings.
+    pub fn is_warning(&self) -> bool {
+        matches!(
+            self.severity(),
+            Some(miette::Severity::Warning | miette::Severity::Advice)
+        )
+    }
+}
+
+/// How rendered diagnostics look.
+#[derive(Clone, Copy, Debug)]
+pub struct Style {
+    /// Colours and Unicode box drawing (for terminals); off gives stable plain text.
+    pub fancy: bool,
+    /// Line width.
+    pub width: usize,
+}
+
+impl Style {
+    /// The stable style of snapshots and pipes: no colour, ASCII, 100 columns.
+    pub const PLAIN: Style = Style {
+        fancy: false,
+        width: 100,
+    };
+}
+
+/// Renders one diagnostic against its source.
+pub fn render(diagnostic: &dyn Diagnostic, source: &Source, style: Style) -> String {
+    let theme = if style.fancy {
+        GraphicalTheme::unicode()
+    } else {
+        GraphicalTheme::ascii()
+    };
+    let handler = GraphicalReportHandler::new_themed(theme)
+        .with_width(style.width)
+        .with_links(false);
+    let named = source.named();
+    let with_source = WithSource {
+        inner: diagnostic,
+        source: &named,
+    };
+    let mut out = String::new();
+    if handler.render_report(&mut out, &with_source).is_err() {
+        out = format!("{diagnostic}\n");
+    }
+    out
+}
+
+/// A diagnostic paired with the source it points into.
+struct WithSource<'a> {
+    inner: &'a dyn Diagnostic,
+    source: &'a miette::NamedSource<std::sync::Arc<str>>,
+}
+
+impl std::fmt::Debug for WithSource<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Debug::fmt(self.inner, f)
+    }
+}
+
+impl std::fmt::Display for WithSource<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        std::fmt::Display::fmt(self.inner, f)
+    }
+}
+
+impl std::error::Error for WithSource<'_> {}
+
+impl Diagnostic for WithSource<'_> {
+    fn code<'b>(&'b self) -> Option<Box<dyn std::fmt::Display + 'b>> {
+        self.inner.code()
+    }
+    fn severity(&self) -> Option<miette::Severity> {
+        self.inner.severity()
+    }
+    fn help<'b>(&'b self) -> Option<Box<dyn std::fmt::Display + 'b>> {
+        self.inner.help()
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
+        self.inner.labels()
+    }
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        Some(self.source)
+    }
+    fn related<'b>(&'b self) -> Option<Box<dyn Iterator<Item = &'b dyn Diagnostic> + 'b>> {
+        self.inner.related()
+    }
+}

@@ -1,0 +1,167 @@
+//! Hooks: Rust functions registered by name and called from `.htn` conditions and terms.
+//!
+//! A registry is built before compiling, so an unknown hook or a wrong arity is a compile
+//! error, not a run-time surprise.
+
+use std::fmt;
+use std::sync::Arc;
+
+use indexmap::IndexMap;
+
+use crate::ir::{Symbol, Value};
+
+/// What a hook is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HookKind {
+    /// Returns a boolean; used as a precondition literal.
+    Test,
+    /// Returns a value; used as a term (in `assign`, as an argument).
+    Function,
+}
+
+/// How many arguments a hook takes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Arity {
+    /// At least this many.
+    pub min: usize,
+    /// At most this many (`None`: any number).
+    pub max: Option<usize>,
+}
+
+impl Arity {
+    /// Exactly `n` arguments.
+    pub const fn exactly(n: usize) -> Arity {
+        Arity {
+            min: n,
+            max: Some(n),
+        }
+    }
+
+    /// `n` or more arguments.
+    pub const fn at_least(n: usize) -> Arity {
+        Arity { min: n, max: None }
+    }
+
+    /// Whether `n` arguments fit.
+    pub fn accepts(self, n: usize) -> bool {
+        n >= self.min && self.max.is_none_or(|m| n <= m)
+    }
+}
+
+impl fmt::Display for Arity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.max {
+            Some(m) if m == self.min => write!(f, "{m}"),
+            Some(m) => write!(f, "{} to {m}", self.min),
+            None => write!(f, "{} or more", self.min),
+        }
+    }
+}
+
+/// Why a hook could not compute its result, in the hook's own words.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{0}")]
+pub struct HookError(pub String);
+
+/// The Rust side of a hook.
+pub type HookFn = dyn Fn(&[Value]) -> Result<Value, HookError> + Send + Sync;
+
+/// A registered hook.
+pub struct Hook {
+    /// Its name in `.htn` files.
+    pub name: Symbol,
+    /// Accepted argument counts.
+    pub arity: Arity,
+    /// Test or function.
+    pub kind: HookKind,
+    /// One line for `htnc hooks` and the README.
+    pub doc: &'static str,
+    /// The function.
+    pub f: Arc<HookFn>,
+}
+
+impl fmt::Debug for Hook {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "Hook({} /{} {:?})", self.name, self.arity, self.kind)
+    }
+}
+
+/// The hooks a domain may call, by name.
+#[derive(Clone, Debug, Default)]
+pub struct Hooks {
+    by_name: IndexMap<Symbol, Arc<Hook>>,
+}
+
+impl Hooks {
+    /// An empty registry (not even arithmetic).
+    pub fn empty() -> Hooks {
+        Hooks::default()
+    }
+
+    /// The built-in arithmetic, comparisons and list construction.
+    pub fn builtin() -> Hooks {
+        let mut hooks = Hooks::empty();
+        crate::builtins::register(&mut hooks);
+        hooks
+    }
+
+    /// Registers a test hook (a precondition literal).
+    pub fn test(
+        &mut self,
+        name: &str,
+        arity: Arity,
+        doc: &'static str,
+        f: impl Fn(&[Value]) -> Result<bool, HookError> + Send + Sync + 'static,
+    ) -> &mut Self {
+        self.insert(
+            name,
+            arity,
+            HookKind::Test,
+            doc,
+            Arc::new(move |args: &[Value]| f(args).map(Value::Bool)),
+        )
+    }
+
+    /// Registers a function hook (a term).
+    pub fn function(
+        &mut self,
+        name: &str,
+        arity: Arity,
+        doc: &'static str,
+        f: impl Fn(&[Value]) -> Result<Value, HookError> + Send + Sync + 'static,
+    ) -> &mut Self {
+        self.insert(name, arity, HookKind::Function, doc, Arc::new(f))
+    }
+
+    fn insert(
+        &mut self,
+        name: &str,
+        arity: Arity,
+        kind: HookKind,
+        doc: &'static str,
+        f: Arc<HookFn>,
+    ) -> &mut Self {
+        let name = Symbol::intern(&crate::syntax::canonical(name));
+        self.by_name.insert(
+            name,
+            Arc::new(Hook {
+                name,
+                arity,
+                kind,
+                doc,
+                f,
+            }),
+        );
+        self
+    }
+
+    /// The hook of this name.
+    pub fn get(&self, name: Symbol) -> Option<&Arc<Hook>> {
+        self.by_name.get(&name)
+    }
+
+    /// Every hook, in registration order.
+    pub fn iter(&self) -> impl Iterator<Item = &Arc<Hook>> {
+        self.by_name.values()
+    }
+}

@@ -1,0 +1,431 @@
+//! The checked intermediate form: a domain as flat tables indexed by ids.
+//!
+//! This is also the planner table: per task, its methods and branches in declaration order
+//! with compiled preconditions and subtask templates; per primitive, its operator. Spans stay
+//! on items for diagnostics only; nothing here refers to the AST.
+
+mod symbol;
+mod value;
+
+use std::sync::Arc;
+
+use rustc_hash::FxHashMap;
+
+pub use symbol::Symbol;
+pub use value::{JsonValueError, Value};
+
+use crate::hooks::Hook;
+use crate::source::Span;
+
+macro_rules! id {
+    ($(#[$doc:meta] $name:ident),*) => {$(
+        #[$doc]
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+        pub struct $name(pub u32);
+        impl $name {
+            /// The index into its table.
+            pub fn index(self) -> usize { self.0 as usize }
+        }
+    )*};
+}
+
+id!(
+    /// A task (primitive or compound) of a domain.
+    TaskId,
+    /// A predicate (name and arity) of a domain.
+    PredId,
+    /// An operator of a domain.
+    OperatorId,
+    /// A method of a domain.
+    MethodId,
+    /// An axiom of a domain.
+    AxiomId,
+    /// A hook used by a domain.
+    HookId
+);
+
+/// A variable slot in the frame of one operator, method or axiom.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct VarId(pub u16);
+
+/// The variables of one clause (operator, method or axiom), by slot.
+#[derive(Clone, Debug, Default)]
+pub struct Vars {
+    /// Each slot's name (without `?`).
+    pub names: Vec<Symbol>,
+    /// Where each was first written.
+    pub spans: Vec<Span>,
+}
+
+impl Vars {
+    /// Number of slots.
+    pub fn len(&self) -> usize {
+        self.names.len()
+    }
+
+    /// True when there are no variables.
+    pub fn is_empty(&self) -> bool {
+        self.names.is_empty()
+    }
+
+    /// `?_x` variables are ignorable: SHOP's marker for "deliberately unconstrained".
+    pub fn is_ignorable(&self, v: VarId) -> bool {
+        self.names[v.0 as usize].as_str().starts_with('_')
+    }
+}
+
+/// A compiled term.
+#[derive(Clone, Debug)]
+pub enum Term {
+    /// A variable of the enclosing clause.
+    Var(VarId),
+    /// A constant.
+    Const(Value),
+    /// A hook computing a value from ground arguments.
+    Call(Box<HookCall>),
+}
+
+/// A call of a registered hook.
+#[derive(Clone, Debug)]
+pub struct HookCall {
+    /// Which hook.
+    pub hook: HookId,
+    /// Arguments.
+    pub args: Box<[Term]>,
+    /// The call site.
+    pub span: Span,
+}
+
+/// A logical atom `(pred term …)`.
+#[derive(Clone, Debug)]
+pub struct Atom {
+    /// Predicate.
+    pub pred: PredId,
+    /// Arguments.
+    pub args: Box<[Term]>,
+    /// Where it was written.
+    pub span: Span,
+}
+
+/// A compiled condition.
+#[derive(Clone, Debug)]
+pub enum Cond {
+    /// All of these, left to right (empty: true).
+    And(Box<[Cond]>),
+    /// Any of these, tried left to right.
+    Or(Box<[Cond]>),
+    /// Negation as failure.
+    Not(Box<Cond>),
+    /// Every binding of the first satisfies the second (`imply` is lowered to `or`/`not`).
+    Forall(Box<Cond>, Box<Cond>),
+    /// A fact or axiom-derived atom.
+    Atom(Atom),
+    /// Unification of two terms.
+    Equal(Term, Term),
+    /// Binds (or checks) a variable to a computed value.
+    Assign(VarId, Term, Span),
+    /// A hook test.
+    Test(HookCall),
+}
+
+/// A task with argument terms, as written in a subtask list or a problem.
+#[derive(Clone, Debug)]
+pub struct TaskTemplate {
+    /// Which task.
+    pub task: TaskId,
+    /// Arguments.
+    pub args: Box<[Term]>,
+    /// Where it was written.
+    pub span: Span,
+}
+
+/// A compiled task network.
+#[derive(Clone, Debug)]
+pub enum Network {
+    /// One task.
+    Task(TaskTemplate),
+    /// Left to right.
+    Ordered(Box<[Network]>),
+    /// Any order of the members, each member's subtree kept contiguous.
+    Unordered(Box<[Network]>),
+}
+
+impl Network {
+    /// Every task template, in declaration order.
+    pub fn templates(&self) -> Vec<&TaskTemplate> {
+        let mut out = Vec::new();
+        self.collect(&mut out);
+        out
+    }
+
+    fn collect<'a>(&'a self, out: &mut Vec<&'a TaskTemplate>) {
+        match self {
+            Network::Task(t) => out.push(t),
+            Network::Ordered(items) | Network::Unordered(items) => {
+                items.iter().for_each(|n| n.collect(out))
+            }
+        }
+    }
+
+    /// Every total order of the network's tasks that respects it, up to `limit` orders.
+    /// Returns the orders and whether the limit cut any off.
+    pub fn linearizations(&self, limit: usize) -> (Vec<Vec<&TaskTemplate>>, bool) {
+        let mut cut = false;
+        let orders = self.linearize(limit, &mut cut);
+        (orders, cut)
+    }
+
+    fn linearize(&self, limit: usize, cut: &mut bool) -> Vec<Vec<&TaskTemplate>> {
+        match self {
+            Network::Task(t) => vec![vec![t]],
+            Network::Ordered(items) => {
+                let mut acc: Vec<Vec<&TaskTemplate>> = vec![Vec::new()];
+                for item in items.iter() {
+                    let parts = item.linearize(limit, cut);
+                    let mut next = Vec::new();
+                    'outer: for prefix in &acc {
+                        for part in &parts {
+                            if next.len() == limit {
+                                *cut = true;
+                                break 'outer;
+                            }
+                            next.push(prefix.iter().chain(part).copied().collect());
+                        }
+                    }
+                    acc = next;
+                }
+                acc
+            }
+            Network::Unordered(items) => {
+                let members: Vec<Vec<Vec<&TaskTemplate>>> =
+                    items.iter().map(|i| i.linearize(limit, cut)).collect();
+                let mut out = Vec::new();
+                let mut perm: Vec<usize> = (0..members.len()).collect();
+                permutations(&mut perm, 0, &mut |order| {
+                    let mut acc: Vec<Vec<&TaskTemplate>> = vec![Vec::new()];
+                    for &m in order {
+                        let mut next = Vec::new();
+                        for prefix in &acc {
+                            for part in &members[m] {
+                                next.push(prefix.iter().chain(part).copied().collect());
+                            }
+                        }
+                        acc = next;
+                    }
+                    for seq in acc {
+                        if out.len() == limit {
+                            *cut = true;
+                            return false;
+                        }
+                        out.push(seq);
+                    }
+                    true
+                });
+                out
+            }
+        }
+    }
+}
+
+/// Calls `f` with each permutation of `items[k..]` in lexicographic order of positions;
+/// stops when `f` returns false.
+fn permutations(items: &mut Vec<usize>, k: usize, f: &mut dyn FnMut(&[usize]) -> bool) -> bool {
+    if k == items.len() {
+        return f(items);
+    }
+    for i in k..items.len() {
+        items[k..=i].rotate_right(1);
+        let go_on = permutations(items, k + 1, f);
+        items[k..=i].rotate_left(1);
+        if !go_on {
+            return false;
+        }
+    }
+    true
+}
+
+/// What kind of task a task is.
+#[derive(Clone, Debug)]
+pub enum TaskKind {
+    /// Carried out by an operator.
+    Primitive(OperatorId),
+    /// Decomposed by methods, tried in declaration order.
+    Compound(Vec<MethodId>),
+}
+
+/// A task name with its arity and how it is accomplished.
+#[derive(Clone, Debug)]
+pub struct Task {
+    /// The name (`!`-prefixed for primitives).
+    pub name: Symbol,
+    /// Number of parameters.
+    pub arity: usize,
+    /// Operator or methods.
+    pub kind: TaskKind,
+    /// Where it was first defined.
+    pub span: Span,
+}
+
+/// A predicate: a name at one arity.
+#[derive(Clone, Debug)]
+pub struct Predicate {
+    /// Name.
+    pub name: Symbol,
+    /// Arity.
+    pub arity: usize,
+}
+
+/// An operator.
+#[derive(Clone, Debug)]
+pub struct Operator {
+    /// The primitive task.
+    pub task: TaskId,
+    /// Head parameters.
+    pub head: Box<[Term]>,
+    /// Variables.
+    pub vars: Vars,
+    /// Precondition; its first satisfier is used, as in SHOP.
+    pub pre: Cond,
+    /// Deleted first…
+    pub delete: Box<[Atom]>,
+    /// …then added.
+    pub add: Box<[Atom]>,
+    /// Cost.
+    pub cost: Term,
+    /// The whole form.
+    pub span: Span,
+}
+
+/// A method.
+#[derive(Clone, Debug)]
+pub struct Method {
+    /// The compound task.
+    pub task: TaskId,
+    /// Head parameters.
+    pub head: Box<[Term]>,
+    /// Variables.
+    pub vars: Vars,
+    /// Branches: branch k applies only where branches 1…k-1 do not.
+    pub branches: Vec<Branch>,
+    /// The whole form.
+    pub span: Span,
+}
+
+/// One branch of a method.
+#[derive(Clone, Debug)]
+pub struct Branch {
+    /// Label as written, if any.
+    pub label: Option<Symbol>,
+    /// Precondition.
+    pub pre: Cond,
+    /// Subtasks.
+    pub subtasks: Network,
+    /// Where it was written.
+    pub span: Span,
+}
+
+/// An axiom.
+#[derive(Clone, Debug)]
+pub struct Axiom {
+    /// The predicate it proves.
+    pub pred: PredId,
+    /// Head arguments.
+    pub head: Box<[Term]>,
+    /// Variables.
+    pub vars: Vars,
+    /// Tails with the if-then-else reading.
+    pub branches: Vec<(Option<Symbol>, Cond)>,
+    /// The whole form.
+    pub span: Span,
+}
+
+/// A checked domain: the planner table and everything the backends need.
+#[derive(Clone, Debug)]
+pub struct Domain {
+    /// Its name.
+    pub name: Symbol,
+    /// Tasks by id.
+    pub tasks: Vec<Task>,
+    /// Predicates by id.
+    pub predicates: Vec<Predicate>,
+    /// Operators by id.
+    pub operators: Vec<Operator>,
+    /// Methods by id, in declaration order.
+    pub methods: Vec<Method>,
+    /// Axioms by id, in declaration order.
+    pub axioms: Vec<Axiom>,
+    /// Per predicate, its axioms in declaration order.
+    pub axioms_of: Vec<Vec<AxiomId>>,
+    /// Hooks the domain calls, by id.
+    pub hooks: Vec<Arc<Hook>>,
+    /// Tasks by name.
+    pub task_index: FxHashMap<Symbol, TaskId>,
+    /// Predicates by name and arity.
+    pub pred_index: FxHashMap<(Symbol, usize), PredId>,
+}
+
+impl Domain {
+    /// The task of this name, if any.
+    pub fn task(&self, name: Symbol) -> Option<TaskId> {
+        self.task_index.get(&name).copied()
+    }
+
+    /// The predicate of this name and arity, if the domain mentions it.
+    pub fn predicate(&self, name: Symbol, arity: usize) -> Option<PredId> {
+        self.pred_index.get(&(name, arity)).copied()
+    }
+
+    /// The methods of a compound task (empty for a primitive).
+    pub fn methods_of(&self, task: TaskId) -> &[MethodId] {
+        match &self.tasks[task.index()].kind {
+            TaskKind::Compound(ms) => ms,
+            TaskKind::Primitive(_) => &[],
+        }
+    }
+
+    /// A branch's label, or `NAME-M.B` (1-based) when the source gives none.
+    pub fn branch_label(&self, method: MethodId, branch: usize) -> String {
+        let m = &self.methods[method.index()];
+        match m.branches[branch].label {
+            Some(l) => l.as_str().to_string(),
+            None => {
+                let task = &self.tasks[m.task.index()];
+                let nth = self
+                    .methods_of(m.task)
+                    .iter()
+                    .position(|&x| x == method)
+                    .unwrap_or(0);
+                format!("{}-{}.{}", task.name.as_str(), nth + 1, branch + 1)
+            }
+        }
+    }
+}
+
+/// A ground fact.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Fact {
+    /// Predicate name.
+    pub pred: Symbol,
+    /// Arguments.
+    pub args: Box<[Value]>,
+}
+
+/// A ground task `(name value …)`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct GroundTask {
+    /// Which task.
+    pub task: TaskId,
+    /// Arguments.
+    pub args: Box<[Value]>,
+}
+
+/// A checked problem: an initial state and the tasks to accomplish.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// Its name.
+    pub name: Symbol,
+    /// The initial state, in order.
+    pub facts: Vec<Fact>,
+    /// The task network (terms are constants).
+    pub tasks: Network,
+}

@@ -1,0 +1,156 @@
+//! Run-time values: what variables are bound to and what facts hold.
+
+use std::fmt;
+use std::hash::{Hash, Hasher};
+use std::sync::Arc;
+
+use super::Symbol;
+
+/// A ground value.
+#[derive(Clone, Debug)]
+pub enum Value {
+    /// A symbol (object names, constants).
+    Sym(Symbol),
+    /// An integer.
+    Int(i64),
+    /// A finite float.
+    Float(f64),
+    /// A truth value (what a test hook returns).
+    Bool(bool),
+    /// A list (vectors and matrices arrive as nested lists).
+    List(Arc<[Value]>),
+}
+
+impl Value {
+    /// The number, if this is one.
+    pub fn as_f64(&self) -> Option<f64> {
+        match *self {
+            Value::Int(i) => Some(i as f64),
+            Value::Float(f) => Some(f),
+            _ => None,
+        }
+    }
+
+    /// The name of this value's type, for diagnostics.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Value::Sym(_) => "symbol",
+            Value::Int(_) => "integer",
+            Value::Float(_) => "float",
+            Value::Bool(_) => "boolean",
+            Value::List(_) => "list",
+        }
+    }
+
+    /// A symbol value from a canonical name.
+    pub fn sym(name: &str) -> Value {
+        Value::Sym(Symbol::intern(name))
+    }
+}
+
+/// The integer a float stands for, when it is integral: `2.0` and `2` are the same number.
+fn integral(f: f64) -> Option<i64> {
+    (f.fract() == 0.0 && f.abs() < 9.0e15).then_some(f as i64)
+}
+
+impl PartialEq for Value {
+    fn eq(&self, other: &Value) -> bool {
+        match (self, other) {
+            (Value::Sym(a), Value::Sym(b)) => a == b,
+            (Value::Int(a), Value::Int(b)) => a == b,
+            (Value::Float(a), Value::Float(b)) => a == b,
+            (Value::Int(a), Value::Float(b)) | (Value::Float(b), Value::Int(a)) => {
+                integral(*b) == Some(*a)
+            }
+            (Value::Bool(a), Value::Bool(b)) => a == b,
+            (Value::List(a), Value::List(b)) => a == b,
+            _ => false,
+        }
+    }
+}
+
+impl Eq for Value {}
+
+impl Hash for Value {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        match self {
+            Value::Sym(s) => (0u8, s).hash(state),
+            Value::Int(i) => (1u8, i).hash(state),
+            Value::Float(f) => match integral(*f) {
+                Some(i) => (1u8, i).hash(state),
+                // -0.0 is integral, so only non-zero bit patterns reach here.
+                None => (2u8, f.to_bits()).hash(state),
+            },
+            Value::Bool(b) => (3u8, b).hash(state),
+            Value::List(items) => (4u8, items.as_ref()).hash(state),
+        }
+    }
+}
+
+impl fmt::Display for Value {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Value::Sym(s) => write!(f, "{s}"),
+            Value::Int(i) => write!(f, "{i}"),
+            Value::Float(x) => write!(f, "{x:?}"),
+            Value::Bool(b) => write!(f, "{b}"),
+            Value::List(items) => {
+                f.write_str("[")?;
+                for (i, item) in items.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str(" ")?;
+                    }
+                    write!(f, "{item}")?;
+                }
+                f.write_str("]")
+            }
+        }
+    }
+}
+
+impl serde::Serialize for Value {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Value::Sym(sym) => s.serialize_str(sym.as_str()),
+            Value::Int(i) => s.serialize_i64(*i),
+            Value::Float(x) => s.serialize_f64(*x),
+            Value::Bool(b) => s.serialize_bool(*b),
+            Value::List(items) => s.collect_seq(items.iter()),
+        }
+    }
+}
+
+/// Why a JSON value cannot be a `Value`.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum JsonValueError {
+    /// `null` or an object.
+    #[error("{0} cannot be a value (use a string, a number, or an array)")]
+    Unsupported(&'static str),
+}
+
+impl Value {
+    /// Converts JSON: strings become symbols (case-folded like every symbol), numbers stay
+    /// numbers, arrays become lists.
+    pub fn from_json(json: &serde_json::Value) -> Result<Value, JsonValueError> {
+        Ok(match json {
+            serde_json::Value::String(s) => Value::sym(&crate::syntax::canonical(s)),
+            serde_json::Value::Number(n) => match n.as_i64() {
+                Some(i) if !n.is_f64() => Value::Int(i),
+                _ => Value::Float(
+                    n.as_f64()
+                        .ok_or(JsonValueError::Unsupported("this number"))?,
+                ),
+            },
+            serde_json::Value::Bool(b) => Value::Bool(*b),
+            serde_json::Value::Array(items) => Value::List(
+                items
+                    .iter()
+                    .map(Value::from_json)
+                    .collect::<Result<Vec<_>, _>>()?
+                    .into(),
+            ),
+            serde_json::Value::Null => return Err(JsonValueError::Unsupported("null")),
+            serde_json::Value::Object(_) => return Err(JsonValueError::Unsupported("an object")),
+        })
+    }
+}

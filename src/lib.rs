@@ -1,0 +1,19 @@
+#![doc = include_str!("../ARCHITECTURE.md")]
+
+pub mod builtins;
+pub mod causes;
+pub mod check;
+pub mod diagnostics;
+pub mod hooks;
+pub mod ir;
+pub mod logic;
+pub mod output;
+pub mod pipeline;
+pub mod source;
+pub mod suggest;
+pub mod syntax;
+
+pub use diagnostics::HtncError;
+pub use hooks::Hooks;
+pub use pipeline::{CompiledDomain, Loaded, load};
+pub use source::Source;

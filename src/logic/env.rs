@@ -1,0 +1,120 @@
+//! Variable bindings with a trail: bind, then undo to a mark, never copy.
+
+use crate::ir::Value;
+
+/// One logic variable.
+#[derive(Clone, Debug)]
+enum Cell {
+    Unbound,
+    Bound(Value),
+    /// Aliased to an older cell (always a lower index, so popping frames never dangles).
+    Ref(usize),
+}
+
+/// A stack of variable frames, one per clause being evaluated.
+#[derive(Clone, Debug, Default)]
+pub struct Env {
+    cells: Vec<Cell>,
+    trail: Vec<usize>,
+}
+
+/// A point to undo back to.
+#[derive(Clone, Copy, Debug)]
+pub struct Mark(usize);
+
+impl Env {
+    /// An empty environment.
+    pub fn new() -> Env {
+        Env::default()
+    }
+
+    /// Opens a frame of `n` unbound variables; returns its base.
+    pub fn push_frame(&mut self, n: usize) -> usize {
+        let base = self.cells.len();
+        self.cells.resize(base + n, Cell::Unbound);
+        base
+    }
+
+    /// Closes the frame opened at `base` (after undoing to a mark taken before it opened).
+    pub fn pop_frame(&mut self, base: usize) {
+        self.cells.truncate(base);
+    }
+
+    /// The current point of the trail.
+    pub fn mark(&self) -> Mark {
+        Mark(self.trail.len())
+    }
+
+    /// Undoes every binding made since `mark`.
+    pub fn undo(&mut self, mark: Mark) {
+        for i in self.trail.drain(mark.0..) {
+            if let Some(cell) = self.cells.get_mut(i) {
+                *cell = Cell::Unbound;
+            }
+        }
+    }
+
+    /// Follows aliases to the representative cell.
+    pub fn deref(&self, mut i: usize) -> usize {
+        while let Cell::Ref(j) = self.cells[i] {
+            i = j;
+        }
+        i
+    }
+
+    /// The value of a cell, if bound.
+    pub fn value(&self, i: usize) -> Option<&Value> {
+        match &self.cells[self.deref(i)] {
+            Cell::Bound(v) => Some(v),
+            _ => None,
+        }
+    }
+
+    fn set(&mut self, i: usize, cell: Cell) {
+        self.cells[i] = cell;
+        self.trail.push(i);
+    }
+
+    /// Unifies a cell with a value.
+    pub fn unify_value(&mut self, i: usize, v: &Value) -> bool {
+        let r = self.deref(i);
+        match &self.cells[r] {
+            Cell::Bound(x) => x == v,
+            _ => {
+                self.set(r, Cell::Bound(v.clone()));
+                true
+            }
+        }
+    }
+
+    /// Unifies two cells.
+    pub fn unify_cells(&mut self, a: usize, b: usize) -> bool {
+        let (a, b) = (self.deref(a), self.deref(b));
+        if a == b {
+            return true;
+        }
+        match (&self.cells[a], &self.cells[b]) {
+            (Cell::Bound(x), Cell::Bound(y)) => x == y,
+            (Cell::Bound(x), _) => {
+                let x = x.clone();
+                self.set(b, Cell::Bound(x));
+                true
+            }
+            (_, Cell::Bound(y)) => {
+                let y = y.clone();
+                self.set(a, Cell::Bound(y));
+                true
+            }
+            _ => {
+                let (young, old) = if a > b { (a, b) } else { (b, a) };
+                self.set(young, Cell::Ref(old));
+                true
+            }
+        }
+    }
+
+    /// The values of a frame's variables (`None` where unbound).
+    pub fn frame_values(&self, base: usize, n: usize) -> Vec<Option<Value>> {
+        (base..base + n).map(|i| self.value(i).cloned()).collect()
+    }
+}

@@ -1,0 +1,379 @@
+//! Condition evaluation: SHOP-style backtracking over bindings, axioms by backward chaining.
+//!
+//! Evaluation is continuation-passing: each solution is handed to a continuation while its
+//! bindings are in place, and undone afterwards, so no binding set or state is ever copied.
+
+use std::ops::ControlFlow;
+
+use super::EvalError;
+use super::env::Env;
+use super::state::State;
+use crate::ir::{Atom, Axiom, Cond, Domain, HookCall, Term, Value};
+
+/// Axiom calls nested deeper than this are taken to be an infinite recursion.
+pub const MAX_AXIOM_DEPTH: usize = 512;
+
+/// Why evaluation stopped early.
+#[derive(Debug)]
+pub enum Stop {
+    /// The continuation asked to stop (e.g. the first solution was enough).
+    Done,
+    /// Evaluation failed.
+    Error(EvalError),
+}
+
+/// What a continuation returns.
+pub type Flow = ControlFlow<Stop>;
+
+/// A term resolved in a frame: a value, or an unbound variable's cell.
+#[derive(Clone, Debug)]
+enum Resolved {
+    Val(Value),
+    Var(usize),
+}
+
+/// Evaluates conditions of one domain in one state.
+#[derive(Clone, Copy)]
+pub struct Evaluator<'a> {
+    /// The domain (axioms, hooks).
+    pub domain: &'a Domain,
+    /// The state.
+    pub state: &'a State,
+}
+
+impl<'a> Evaluator<'a> {
+    /// An evaluator for a state.
+    pub fn new(domain: &'a Domain, state: &'a State) -> Self {
+        Evaluator { domain, state }
+    }
+
+    /// Calls `k` once per solution of `cond`, with the frame at `base` bound accordingly.
+    pub fn satisfy(
+        &self,
+        env: &mut Env,
+        cond: &Cond,
+        base: usize,
+        k: &mut dyn FnMut(&mut Env) -> Flow,
+    ) -> Flow {
+        self.cond(env, cond, base, 0, k)
+    }
+
+    /// Whether `cond` has at least one solution (bindings are undone either way).
+    pub fn holds(&self, env: &mut Env, cond: &Cond, base: usize) -> Result<bool, EvalError> {
+        let mark = env.mark();
+        let flow = self.satisfy(env, cond, base, &mut |_| ControlFlow::Break(Stop::Done));
+        env.undo(mark);
+        match flow {
+            ControlFlow::Continue(()) => Ok(false),
+            ControlFlow::Break(Stop::Done) => Ok(true),
+            ControlFlow::Break(Stop::Error(e)) => Err(e),
+        }
+    }
+
+    /// Evaluates a term to a value; every variable in it must be bound.
+    pub fn value(&self, env: &Env, term: &Term, base: usize) -> Result<Value, EvalError> {
+        match self.resolve(env, term, base)? {
+            Resolved::Val(v) => Ok(v),
+            Resolved::Var(_) => Err(EvalError::Unbound {
+                span: term_span(term),
+            }),
+        }
+    }
+
+    fn resolve(&self, env: &Env, term: &Term, base: usize) -> Result<Resolved, EvalError> {
+        Ok(match term {
+            Term::Const(v) => Resolved::Val(v.clone()),
+            Term::Var(v) => {
+                let cell = env.deref(base + v.0 as usize);
+                match env.value(cell) {
+                    Some(v) => Resolved::Val(v.clone()),
+                    None => Resolved::Var(cell),
+                }
+            }
+            Term::Call(call) => Resolved::Val(self.call(env, call, base)?),
+        })
+    }
+
+    /// Calls a hook on the values of its arguments.
+    pub fn call(&self, env: &Env, call: &HookCall, base: usize) -> Result<Value, EvalError> {
+        let hook = &self.domain.hooks[call.hook.index()];
+        let mut args = Vec::with_capacity(call.args.len());
+        for a in call.args.iter() {
+            match self.resolve(env, a, base)? {
+                Resolved::Val(v) => args.push(v),
+                Resolved::Var(_) => {
+                    return Err(EvalError::UnboundHookArgument {
+                        hook: hook.name.to_string(),
+                        span: call.span,
+                    });
+                }
+            }
+        }
+        match (hook.f)(&args) {
+            Ok(Value::Float(f)) if !f.is_finite() => Err(EvalError::Hook {
+                hook: hook.name.to_string(),
+                span: call.span,
+                args: render(&args),
+                message: format!("returned a non-finite number ({f})"),
+            }),
+            Ok(v) => Ok(v),
+            Err(e) => Err(EvalError::Hook {
+                hook: hook.name.to_string(),
+                span: call.span,
+                args: render(&args),
+                message: e.0,
+            }),
+        }
+    }
+
+    fn cond(
+        &self,
+        env: &mut Env,
+        cond: &Cond,
+        base: usize,
+        depth: usize,
+        k: &mut dyn FnMut(&mut Env) -> Flow,
+    ) -> Flow {
+        match cond {
+            Cond::And(items) => self.and(env, items, base, depth, k),
+            Cond::Or(items) => {
+                for item in items.iter() {
+                    self.cond(env, item, base, depth, k)?;
+                }
+                ControlFlow::Continue(())
+            }
+            Cond::Not(inner) => {
+                let mark = env.mark();
+                let flow = self.cond(env, inner, base, depth, &mut |_| {
+                    ControlFlow::Break(Stop::Done)
+                });
+                env.undo(mark);
+                match flow {
+                    ControlFlow::Continue(()) => k(env),
+                    ControlFlow::Break(Stop::Done) => ControlFlow::Continue(()),
+                    err => err,
+                }
+            }
+            Cond::Forall(a, b) => {
+                let mark = env.mark();
+                let flow = self.cond(env, a, base, depth, &mut |env| {
+                    let inner = env.mark();
+                    let found =
+                        self.cond(env, b, base, depth, &mut |_| ControlFlow::Break(Stop::Done));
+                    env.undo(inner);
+                    match found {
+                        // A binding of `a` without `b`: the forall fails.
+                        ControlFlow::Continue(()) => ControlFlow::Break(Stop::Done),
+                        ControlFlow::Break(Stop::Done) => ControlFlow::Continue(()),
+                        err => err,
+                    }
+                });
+                env.undo(mark);
+                match flow {
+                    ControlFlow::Continue(()) => k(env),
+                    ControlFlow::Break(Stop::Done) => ControlFlow::Continue(()),
+                    err => err,
+                }
+            }
+            Cond::Atom(atom) => self.atom(env, atom, base, depth, k),
+            Cond::Equal(a, b) => {
+                let (ra, rb) = match (self.resolve(env, a, base), self.resolve(env, b, base)) {
+                    (Ok(ra), Ok(rb)) => (ra, rb),
+                    (Err(e), _) | (_, Err(e)) => return ControlFlow::Break(Stop::Error(e)),
+                };
+                let mark = env.mark();
+                let ok = match (&ra, &rb) {
+                    (Resolved::Val(x), Resolved::Val(y)) => x == y,
+                    (Resolved::Var(c), Resolved::Val(v)) | (Resolved::Val(v), Resolved::Var(c)) => {
+                        env.unify_value(*c, v)
+                    }
+                    (Resolved::Var(c), Resolved::Var(d)) => env.unify_cells(*c, *d),
+                };
+                let flow = if ok {
+                    k(env)
+                } else {
+                    ControlFlow::Continue(())
+                };
+                env.undo(mark);
+                flow
+            }
+            Cond::Assign(var, term, span) => {
+                let v = match self.resolve(env, term, base) {
+                    Ok(Resolved::Val(v)) => v,
+                    Ok(Resolved::Var(_)) => {
+                        return ControlFlow::Break(Stop::Error(EvalError::Unbound { span: *span }));
+                    }
+                    Err(e) => return ControlFlow::Break(Stop::Error(e)),
+                };
+                let mark = env.mark();
+                let flow = if env.unify_value(base + var.0 as usize, &v) {
+                    k(env)
+                } else {
+                    ControlFlow::Continue(())
+                };
+                env.undo(mark);
+                flow
+            }
+            Cond::Test(call) => match self.call(env, call, base) {
+                Ok(Value::Bool(true)) => k(env),
+                Ok(Value::Bool(false)) => ControlFlow::Continue(()),
+                Ok(other) => {
+                    let hook = self.domain.hooks[call.hook.index()].name.to_string();
+                    ControlFlow::Break(Stop::Error(EvalError::NotBoolean {
+                        hook,
+                        span: call.span,
+                        value: other.to_string(),
+                    }))
+                }
+                Err(e) => ControlFlow::Break(Stop::Error(e)),
+            },
+        }
+    }
+
+    fn and(
+        &self,
+        env: &mut Env,
+        items: &[Cond],
+        base: usize,
+        depth: usize,
+        k: &mut dyn FnMut(&mut Env) -> Flow,
+    ) -> Flow {
+        match items {
+            [] => k(env),
+            [only] => self.cond(env, only, base, depth, k),
+            [first, rest @ ..] => self.cond(env, first, base, depth, &mut |env| {
+                self.and(env, rest, base, depth, k)
+            }),
+        }
+    }
+
+    fn atom(
+        &self,
+        env: &mut Env,
+        atom: &Atom,
+        base: usize,
+        depth: usize,
+        k: &mut dyn FnMut(&mut Env) -> Flow,
+    ) -> Flow {
+        let mut args = Vec::with_capacity(atom.args.len());
+        for t in atom.args.iter() {
+            match self.resolve(env, t, base) {
+                Ok(r) => args.push(r),
+                Err(e) => return ControlFlow::Break(Stop::Error(e)),
+            }
+        }
+        let facts = self.state.facts_of(atom.pred);
+        if args.iter().all(|a| matches!(a, Resolved::Val(_))) {
+            // Ground: one hash lookup instead of a scan.
+            let ground: Vec<Value> = args
+                .iter()
+                .map(|a| match a {
+                    Resolved::Val(v) => v.clone(),
+                    Resolved::Var(_) => unreachable!("checked ground above"),
+                })
+                .collect();
+            if facts.contains(ground.as_slice()) {
+                k(env)?;
+            }
+        } else {
+            for fact in facts {
+                let mark = env.mark();
+                let ok = args.iter().zip(fact.iter()).all(|(a, v)| match a {
+                    Resolved::Val(x) => x == v,
+                    Resolved::Var(c) => env.unify_value(*c, v),
+                });
+                let flow = if ok {
+                    k(env)
+                } else {
+                    ControlFlow::Continue(())
+                };
+                env.undo(mark);
+                flow?;
+            }
+        }
+        for &ax in &self.domain.axioms_of[atom.pred.index()] {
+            self.axiom(
+                env,
+                &self.domain.axioms[ax.index()],
+                &args,
+                atom,
+                depth + 1,
+                k,
+            )?;
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn axiom(
+        &self,
+        env: &mut Env,
+        ax: &Axiom,
+        args: &[Resolved],
+        call: &Atom,
+        depth: usize,
+        k: &mut dyn FnMut(&mut Env) -> Flow,
+    ) -> Flow {
+        if depth > MAX_AXIOM_DEPTH {
+            let pred = self.domain.predicates[ax.pred.index()].name.to_string();
+            return ControlFlow::Break(Stop::Error(EvalError::AxiomDepth {
+                pred,
+                limit: MAX_AXIOM_DEPTH,
+                span: call.span,
+                axiom: ax.span,
+            }));
+        }
+        let mark = env.mark();
+        let frame = env.push_frame(ax.vars.len());
+        let mut unified = true;
+        for (t, a) in ax.head.iter().zip(args) {
+            let head = match self.resolve(env, t, frame) {
+                Ok(h) => h,
+                Err(e) => {
+                    env.undo(mark);
+                    env.pop_frame(frame);
+                    return ControlFlow::Break(Stop::Error(e));
+                }
+            };
+            unified = match (head, a) {
+                (Resolved::Val(x), Resolved::Val(y)) => x == *y,
+                (Resolved::Var(c), Resolved::Val(v)) => env.unify_value(c, v),
+                (Resolved::Val(v), &Resolved::Var(c)) => env.unify_value(c, &v),
+                (Resolved::Var(c), &Resolved::Var(d)) => env.unify_cells(c, d),
+            };
+            if !unified {
+                break;
+            }
+        }
+        let mut flow = ControlFlow::Continue(());
+        if unified {
+            // If-then-else: the first tail with a solution is the only one used.
+            for (_, tail) in &ax.branches {
+                let mut any = false;
+                flow = self.cond(env, tail, frame, depth, &mut |env| {
+                    any = true;
+                    k(env)
+                });
+                if flow.is_break() || any {
+                    break;
+                }
+            }
+        }
+        env.undo(mark);
+        env.pop_frame(frame);
+        flow
+    }
+}
+
+fn term_span(term: &Term) -> crate::source::Span {
+    match term {
+        Term::Call(c) => c.span,
+        _ => crate::source::Span::default(),
+    }
+}
+
+fn render(args: &[Value]) -> String {
+    args.iter()
+        .map(Value::to_string)
+        .collect::<Vec<_>>()
+        .join(" ")
+}

@@ -1,0 +1,95 @@
+//! The logic shared by planning and explaining: states, bindings, condition evaluation.
+
+mod env;
+mod eval;
+mod state;
+
+pub use env::{Env, Mark};
+pub use eval::{Evaluator, Flow, MAX_AXIOM_DEPTH, Stop};
+pub use state::State;
+
+use miette::Diagnostic;
+use thiserror::Error;
+
+use crate::source::Span;
+
+/// A run-time failure while evaluating a condition or term.
+#[derive(Clone, Debug, Error, Diagnostic, PartialEq)]
+pub enum EvalError {
+    /// A hook reported an error or returned something unusable.
+    #[error("hook `{hook}` failed on ({args}): {message}")]
+    #[diagnostic(
+        code(htnc::eval::hook_failed),
+        help("check the values this call receives; a hook must return a finite result")
+    )]
+    Hook {
+        /// The hook.
+        hook: String,
+        /// The call site.
+        #[label("called here")]
+        span: Span,
+        /// The argument values.
+        args: String,
+        /// The hook's explanation.
+        message: String,
+    },
+    /// A test hook returned something other than true or false.
+    #[error("hook `{hook}` is used as a test but returned `{value}`")]
+    #[diagnostic(
+        code(htnc::eval::not_boolean),
+        help("use it as a term, e.g. `(assign ?x ({hook} …))`, or compare its result")
+    )]
+    NotBoolean {
+        /// The hook.
+        hook: String,
+        /// The call site.
+        #[label("used as a test here")]
+        span: Span,
+        /// What it returned.
+        value: String,
+    },
+    /// A hook called while one of its arguments was unbound.
+    #[error("hook `{hook}` was called with an unbound argument")]
+    #[diagnostic(
+        code(htnc::eval::unbound_hook_argument),
+        help("bind every argument before the call: move the literal that binds it to the left")
+    )]
+    UnboundHookArgument {
+        /// The hook.
+        hook: String,
+        /// The call site.
+        #[label("called here")]
+        span: Span,
+    },
+    /// An `assign` of an unbound term.
+    #[error("the value to assign is not bound")]
+    #[diagnostic(
+        code(htnc::eval::unbound),
+        help("bind the variables of the assigned term first")
+    )]
+    Unbound {
+        /// Where.
+        #[label("unbound here")]
+        span: Span,
+    },
+    /// Axioms calling each other without end.
+    #[error("axioms for `{pred}` recurse more than {limit} deep")]
+    #[diagnostic(
+        code(htnc::eval::axiom_recursion),
+        help(
+            "an axiom that calls itself needs a base case that is tried first, and arguments that shrink"
+        )
+    )]
+    AxiomDepth {
+        /// The predicate.
+        pred: String,
+        /// The depth limit.
+        limit: usize,
+        /// The literal being proved.
+        #[label("while proving this")]
+        span: Span,
+        /// The axiom.
+        #[label("through this axiom")]
+        axiom: Span,
+    },
+}

@@ -1,0 +1,105 @@
+//! World states: sets of ground facts, grouped by predicate, in a defined order.
+
+use indexmap::{IndexMap, IndexSet};
+use rustc_hash::FxBuildHasher;
+
+use crate::ir::{Domain, Fact, PredId, Symbol, Value};
+
+type Args = Box<[Value]>;
+type FactSet = IndexSet<Args, FxBuildHasher>;
+
+/// A state. Facts of one predicate are tried in the order they entered the state: the initial
+/// facts in file order, then added facts at the end. Deleting keeps the order of the rest.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct State {
+    by_pred: Vec<FactSet>,
+    /// Facts whose predicate the domain never mentions: kept so nothing the user gave is lost.
+    other: IndexMap<(Symbol, usize), FactSet>,
+}
+
+impl State {
+    /// An empty state for a domain.
+    pub fn new(domain: &Domain) -> State {
+        State {
+            by_pred: vec![FactSet::default(); domain.predicates.len()],
+            other: IndexMap::new(),
+        }
+    }
+
+    /// A state holding these facts, in order.
+    pub fn from_facts<'f>(domain: &Domain, facts: impl IntoIterator<Item = &'f Fact>) -> State {
+        let mut state = State::new(domain);
+        for fact in facts {
+            state.insert_fact(domain, fact.pred, fact.args.clone());
+        }
+        state
+    }
+
+    /// Adds a fact by name; true if it was not there.
+    pub fn insert_fact(&mut self, domain: &Domain, pred: Symbol, args: Args) -> bool {
+        match domain.predicate(pred, args.len()) {
+            Some(p) => self.insert(p, args),
+            None => self
+                .other
+                .entry((pred, args.len()))
+                .or_default()
+                .insert(args),
+        }
+    }
+
+    /// The facts of a predicate, in order.
+    pub fn facts_of(&self, pred: PredId) -> &FactSet {
+        &self.by_pred[pred.index()]
+    }
+
+    /// Whether a ground fact holds (axioms aside).
+    pub fn contains(&self, pred: PredId, args: &[Value]) -> bool {
+        self.by_pred[pred.index()].contains(args)
+    }
+
+    /// Adds a fact; true if it was not there.
+    pub fn insert(&mut self, pred: PredId, args: Args) -> bool {
+        self.by_pred[pred.index()].insert(args)
+    }
+
+    /// Removes a fact; its former position, if it was there (for undoing).
+    pub fn remove(&mut self, pred: PredId, args: &[Value]) -> Option<usize> {
+        self.by_pred[pred.index()]
+            .shift_remove_full(args)
+            .map(|(i, _)| i)
+    }
+
+    /// Puts a removed fact back at its former position.
+    pub fn restore(&mut self, pred: PredId, index: usize, args: Args) {
+        let set = &mut self.by_pred[pred.index()];
+        let (at, _) = set.insert_full(args);
+        set.move_index(at, index.min(set.len() - 1));
+    }
+
+    /// Removes the fact added last (for undoing an add).
+    pub fn remove_added(&mut self, pred: PredId, args: &[Value]) {
+        self.by_pred[pred.index()].shift_remove(args);
+    }
+
+    /// Every fact, domain predicates first in predicate order, each in state order.
+    pub fn facts(&self, domain: &Domain) -> Vec<Fact> {
+        let mut out = Vec::new();
+        for (i, set) in self.by_pred.iter().enumerate() {
+            for args in set {
+                out.push(Fact {
+                    pred: domain.predicates[i].name,
+                    args: args.clone(),
+                });
+            }
+        }
+        for ((pred, _), set) in &self.other {
+            for args in set {
+                out.push(Fact {
+                    pred: *pred,
+                    args: args.clone(),
+                });
+            }
+        }
+        out
+    }
+}

@@ -1,0 +1,4 @@
+//! The output stage: text, JSON and DOT renderings of compiled tables and results.
+
+pub mod sexpr;
+pub mod tables;

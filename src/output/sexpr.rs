@@ -1,0 +1,123 @@
+//! IR back to s-expression text, with variable names, for dumps and messages.
+
+use crate::ir::{Cond, Domain, Network, TaskTemplate, Term, Value, Vars};
+
+/// Prints IR items of one clause (its variables give the names).
+pub struct Printer<'a> {
+    /// The domain (task, predicate and hook names).
+    pub domain: &'a Domain,
+    /// The clause's variables.
+    pub vars: &'a Vars,
+}
+
+impl Printer<'_> {
+    /// A term.
+    pub fn term(&self, t: &Term) -> String {
+        match t {
+            Term::Var(v) => format!("?{}", self.vars.names[v.0 as usize]),
+            Term::Const(c) => value(c),
+            Term::Call(call) => {
+                let hook = self.domain.hooks[call.hook.index()].name;
+                self.form(&hook.to_string(), &call.args)
+            }
+        }
+    }
+
+    fn form(&self, head: &str, args: &[Term]) -> String {
+        let mut s = format!("({head}");
+        for a in args {
+            s.push(' ');
+            s.push_str(&self.term(a));
+        }
+        s.push(')');
+        s
+    }
+
+    /// A condition, in canonical form (conjunctions as lists).
+    pub fn cond(&self, c: &Cond) -> String {
+        match c {
+            Cond::And(items) => format!(
+                "({})",
+                items
+                    .iter()
+                    .map(|i| self.cond(i))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            ),
+            Cond::Or(items) => format!(
+                "(or {})",
+                items
+                    .iter()
+                    .map(|i| self.cond(i))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            ),
+            Cond::Not(inner) => format!("(not {})", self.cond(inner)),
+            Cond::Forall(a, b) => format!("(forall {} {})", self.cond(a), self.cond(b)),
+            Cond::Atom(a) => self.form(
+                &self.domain.predicates[a.pred.index()].name.to_string(),
+                &a.args,
+            ),
+            Cond::Equal(a, b) => format!("(equal {} {})", self.term(a), self.term(b)),
+            Cond::Assign(v, t, _) => format!(
+                "(assign ?{} {})",
+                self.vars.names[v.0 as usize],
+                self.term(t)
+            ),
+            Cond::Test(call) => self.form(
+                &self.domain.hooks[call.hook.index()].name.to_string(),
+                &call.args,
+            ),
+        }
+    }
+
+    /// A task template.
+    pub fn task(&self, t: &TaskTemplate) -> String {
+        self.form(&self.domain.tasks[t.task.index()].name.to_string(), &t.args)
+    }
+
+    /// A task network.
+    pub fn network(&self, n: &Network) -> String {
+        match n {
+            Network::Task(t) => self.task(t),
+            Network::Ordered(items) => format!(
+                "({})",
+                items
+                    .iter()
+                    .map(|i| self.network(i))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            ),
+            Network::Unordered(items) => format!(
+                "(:unordered {})",
+                items
+                    .iter()
+                    .map(|i| self.network(i))
+                    .collect::<Vec<_>>()
+                    .join(" ")
+            ),
+        }
+    }
+}
+
+/// A value as `.htn` text.
+pub fn value(v: &Value) -> String {
+    match v {
+        Value::List(items) => format!(
+            "(list {})",
+            items.iter().map(value).collect::<Vec<_>>().join(" ")
+        ),
+        other => other.to_string(),
+    }
+}
+
+/// A ground task or fact `(name arg …)`.
+pub fn ground(name: impl std::fmt::Display, args: &[Value]) -> String {
+    let mut s = format!("({name}");
+    for a in args {
+        s.push(' ');
+        s.push_str(&a.to_string());
+    }
+    s.push(')');
+    s
+}

@@ -1,0 +1,154 @@
+//! The whole front end over a set of files: parse, check, lower problems, compile CAUSES.
+
+use crate::causes::{self, Causes};
+use crate::check;
+use crate::diagnostics::HtncError;
+use crate::hooks::Hooks;
+use crate::ir::{self, Symbol};
+use crate::source::Source;
+use crate::syntax::{self, ast};
+
+/// A domain compiled to both tables.
+#[derive(Clone, Debug)]
+pub struct CompiledDomain {
+    /// The checked IR, which is also the planner table.
+    pub domain: ir::Domain,
+    /// The inverted table for EXPLAIN.
+    pub causes: Causes,
+    /// Index of the source it came from.
+    pub source: usize,
+}
+
+/// A checked problem.
+#[derive(Clone, Debug)]
+pub struct LoadedProblem {
+    /// The problem.
+    pub problem: ir::Problem,
+    /// Index into `Loaded::domains`.
+    pub domain: usize,
+    /// Index of the source it came from.
+    pub source: usize,
+}
+
+/// Everything loaded from a set of files.
+#[derive(Debug)]
+pub struct Loaded {
+    /// The files, in the order given.
+    pub sources: Vec<Source>,
+    /// Domains that compiled without error.
+    pub domains: Vec<CompiledDomain>,
+    /// Problems that checked without error.
+    pub problems: Vec<LoadedProblem>,
+    /// Every diagnostic, with the index of its source, files in order, each in source order.
+    pub diagnostics: Vec<(usize, HtncError)>,
+}
+
+impl Loaded {
+    /// Whether any diagnostic is an error.
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics.iter().any(|(_, d)| !d.is_warning())
+    }
+
+    /// The domain of this name.
+    pub fn domain(&self, name: Symbol) -> Option<&CompiledDomain> {
+        self.domains.iter().find(|d| d.domain.name == name)
+    }
+}
+
+/// Parses and checks every file; problems are checked against the domains among them, and
+/// their facts count as producers of predicates for the domain's "can never hold" warning.
+pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
+    let mut diagnostics: Vec<(usize, HtncError)> = Vec::new();
+    let mut files = Vec::with_capacity(sources.len());
+    for (i, source) in sources.iter().enumerate() {
+        let parsed = syntax::parse(source);
+        diagnostics.extend(parsed.errors.into_iter().map(|e| (i, e.into())));
+        files.push(parsed.file);
+    }
+    let problems: Vec<(usize, &ast::Problem)> = files
+        .iter()
+        .enumerate()
+        .flat_map(|(i, f)| f.problems.iter().map(move |p| (i, p)))
+        .collect();
+    let mut domains = Vec::new();
+    for (i, file) in files.iter().enumerate() {
+        for d in &file.domains {
+            let facts: Vec<(Symbol, usize)> = problems
+                .iter()
+                .filter(|(_, p)| p.domain.text == d.name.text)
+                .flat_map(|(_, p)| {
+                    p.facts
+                        .iter()
+                        .map(|f| (Symbol::intern(&f.name.text), f.args.len()))
+                })
+                .collect();
+            let checked = check::lower(d, hooks, &facts);
+            diagnostics.extend(checked.diagnostics.into_iter().map(|e| (i, e.into())));
+            if let Some(domain) = checked.domain {
+                let compiled = causes::compile(&domain);
+                let failed = compiled.diagnostics.iter().any(|e| !e.is_warning());
+                diagnostics.extend(compiled.diagnostics.into_iter().map(|e| (i, e.into())));
+                if !failed {
+                    domains.push(CompiledDomain {
+                        domain,
+                        causes: compiled.causes,
+                        source: i,
+                    });
+                }
+            }
+        }
+    }
+    let mut loaded_problems = Vec::new();
+    let known: Vec<&str> = files
+        .iter()
+        .flat_map(|f| f.domains.iter().map(|d| d.name.text.as_str()))
+        .collect();
+    for (i, p) in problems {
+        let Some(di) = domains
+            .iter()
+            .position(|d| d.domain.name.as_str() == p.domain.text)
+        else {
+            // A domain that failed to compile has its own diagnostics; do not pile on.
+            if !known.contains(&p.domain.text.as_str()) {
+                let help = match crate::suggest::closest(&p.domain.text, known.iter().copied()) {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None => "give the domain file too, e.g. `htnc check DOMAIN.htn PROBLEM.htn`"
+                        .to_string(),
+                };
+                diagnostics.push((
+                    i,
+                    check::CheckError::UnknownDomain {
+                        problem: p.name.text.clone(),
+                        name: p.domain.text.clone(),
+                        span: p.domain.span,
+                        help,
+                    }
+                    .into(),
+                ));
+            }
+            continue;
+        };
+        match check::lower_problem(p, &domains[di].domain) {
+            Ok(problem) => loaded_problems.push(LoadedProblem {
+                problem,
+                domain: di,
+                source: i,
+            }),
+            Err(errs) => diagnostics.extend(errs.into_iter().map(|e| (i, e.into()))),
+        }
+    }
+    diagnostics.sort_by_key(|(i, d)| {
+        (
+            *i,
+            miette::Diagnostic::labels(d)
+                .and_then(|mut l| l.next())
+                .map_or(0, |l| l.offset()),
+        )
+    });
+    Loaded {
+        sources,
+        domains,
+        problems: loaded_problems,
+        diagnostics,
+    }
+}

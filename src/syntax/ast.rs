@@ -1,0 +1,218 @@
+//! The abstract syntax tree of `.htn` files: names are still text, every node has a span.
+
+use crate::source::Span;
+
+/// A parsed file: any number of domains and problems.
+#[derive(Clone, Debug, Default)]
+pub struct File {
+    /// `(defdomain …)` forms, in file order.
+    pub domains: Vec<Domain>,
+    /// `(defproblem …)` forms, in file order.
+    pub problems: Vec<Problem>,
+}
+
+/// A name with the span where it was written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Name {
+    /// Canonical text.
+    pub text: String,
+    /// Where.
+    pub span: Span,
+}
+
+/// `(defdomain NAME (ITEM …))`.
+#[derive(Clone, Debug)]
+pub struct Domain {
+    /// The domain's name.
+    pub name: Name,
+    /// Its operators, methods and axioms, in declaration order.
+    pub items: Vec<Item>,
+    /// The whole form.
+    pub span: Span,
+}
+
+/// One item of a domain.
+#[derive(Clone, Debug)]
+pub enum Item {
+    /// `(:operator …)`.
+    Operator(Operator),
+    /// `(:method …)`.
+    Method(Method),
+    /// `(:- …)`.
+    Axiom(Axiom),
+}
+
+/// A term: an argument of a task, literal or hook call.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Term {
+    /// `?x` (canonical name without `?`).
+    Var(Name),
+    /// A symbol or string.
+    Symbol(Name),
+    /// An integer.
+    Int(i64, Span),
+    /// A float.
+    Float(f64, Span),
+    /// `(f ARG …)` or `(call f ARG …)`: a hook computing a value.
+    Call(Call),
+}
+
+/// A call of a hook by name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Call {
+    /// The hook's name.
+    pub hook: Name,
+    /// Its arguments.
+    pub args: Vec<Term>,
+    /// The whole call.
+    pub span: Span,
+}
+
+impl Term {
+    /// Where the term was written.
+    pub fn span(&self) -> Span {
+        match self {
+            Term::Var(n) | Term::Symbol(n) => n.span,
+            Term::Int(_, s) | Term::Float(_, s) => *s,
+            Term::Call(c) => c.span,
+        }
+    }
+}
+
+/// `(name ARG …)`: a task, a logical atom, or a fact.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Atom {
+    /// The task or predicate name (`!`-prefixed for primitive tasks).
+    pub name: Name,
+    /// Arguments.
+    pub args: Vec<Term>,
+    /// The whole form.
+    pub span: Span,
+}
+
+/// A logical condition: a precondition, an axiom tail.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Cond {
+    /// A conjunction list `(L …)` or `(and L …)`; empty is true.
+    And(Vec<Cond>, Span),
+    /// `(or L …)`.
+    Or(Vec<Cond>, Span),
+    /// `(not L)`.
+    Not(Box<Cond>, Span),
+    /// `(imply A B)`.
+    Imply(Box<Cond>, Box<Cond>, Span),
+    /// `(forall (?v …) A B)`: B holds for every binding that satisfies A.
+    Forall(Vec<Name>, Box<Cond>, Box<Cond>, Span),
+    /// `(equal A B)` or `(= A B)`.
+    Equal(Term, Term, Span),
+    /// `(assign ?v TERM)`.
+    Assign(Name, Term, Span),
+    /// `(call f ARG …)`: a hook test.
+    Call(Call),
+    /// `(pred ARG …)`; a hook test when `pred` names a registered hook.
+    Atom(Atom),
+}
+
+impl Cond {
+    /// Where the condition was written.
+    pub fn span(&self) -> Span {
+        match self {
+            Cond::And(_, s)
+            | Cond::Or(_, s)
+            | Cond::Not(_, s)
+            | Cond::Imply(_, _, s)
+            | Cond::Forall(_, _, _, s)
+            | Cond::Equal(_, _, s)
+            | Cond::Assign(_, _, s) => *s,
+            Cond::Call(c) => c.span,
+            Cond::Atom(a) => a.span,
+        }
+    }
+}
+
+/// An ordered or unordered task network.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Network {
+    /// One task.
+    Task(Atom),
+    /// A list or `(:ordered …)`: left to right.
+    Ordered(Vec<Network>, Span),
+    /// `(:unordered …)`: any order, without interleaving the members' subtrees.
+    Unordered(Vec<Network>, Span),
+}
+
+/// `(:operator (!name ?p …) PRE DELETE ADD [COST])`.
+#[derive(Clone, Debug)]
+pub struct Operator {
+    /// The primitive task it implements.
+    pub head: Atom,
+    /// Precondition.
+    pub pre: Cond,
+    /// Delete list.
+    pub delete: Vec<Atom>,
+    /// Add list.
+    pub add: Vec<Atom>,
+    /// Optional cost (default 1).
+    pub cost: Option<Term>,
+    /// The whole form.
+    pub span: Span,
+}
+
+/// `(:method (name ?p …) [LABEL] PRE SUBTASKS …)`.
+#[derive(Clone, Debug)]
+pub struct Method {
+    /// The compound task it decomposes.
+    pub head: Atom,
+    /// Branches with SHOP's if-then-else reading.
+    pub branches: Vec<Branch>,
+    /// The whole form.
+    pub span: Span,
+}
+
+/// One branch of a method.
+#[derive(Clone, Debug)]
+pub struct Branch {
+    /// The label, if written.
+    pub label: Option<Name>,
+    /// Precondition.
+    pub pre: Cond,
+    /// Subtasks.
+    pub subtasks: Network,
+    /// From label (or precondition) to subtasks.
+    pub span: Span,
+}
+
+/// `(:- (head ?x …) [LABEL] TAIL …)`.
+#[derive(Clone, Debug)]
+pub struct Axiom {
+    /// The atom it proves.
+    pub head: Atom,
+    /// Tails with the if-then-else reading.
+    pub branches: Vec<AxiomBranch>,
+    /// The whole form.
+    pub span: Span,
+}
+
+/// One tail of an axiom.
+#[derive(Clone, Debug)]
+pub struct AxiomBranch {
+    /// The label, if written.
+    pub label: Option<Name>,
+    /// The condition.
+    pub tail: Cond,
+}
+
+/// `(defproblem NAME DOMAIN (FACT …) (TASK …))`.
+#[derive(Clone, Debug)]
+pub struct Problem {
+    /// The problem's name.
+    pub name: Name,
+    /// The domain it is for.
+    pub domain: Name,
+    /// The initial state, in order.
+    pub facts: Vec<Atom>,
+    /// The tasks to accomplish.
+    pub tasks: Network,
+    /// The whole form.
+    pub span: Span,
+}

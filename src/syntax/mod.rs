@@ -1,0 +1,48 @@
+//! The syntax stage: text → s-expressions (pest) → AST with spans.
+//!
+//! This module knows nothing about hooks, tasks or backends; it only reads forms. It reports
+//! every error it can and always returns what it understood.
+
+pub mod ast;
+mod error;
+mod forms;
+mod sexp;
+
+pub use error::SyntaxError;
+pub use sexp::{Sexp, SexpKind, canonical};
+
+use crate::source::Source;
+
+/// The result of parsing one source: the forms understood and every syntax error.
+#[derive(Clone, Debug)]
+pub struct Parsed {
+    /// Domains and problems that could be read.
+    pub file: ast::File,
+    /// Every syntax error, in source order.
+    pub errors: Vec<SyntaxError>,
+}
+
+/// Parses a `.htn` source into its AST.
+pub fn parse(source: &Source) -> Parsed {
+    let mut errors = Vec::new();
+    let sexps = sexp::parse_sexps(&source.text, &mut errors);
+    let file = forms::read_file(&sexps, &mut errors);
+    errors.sort_by_key(|e| {
+        miette::Diagnostic::labels(e)
+            .and_then(|mut l| l.next())
+            .map(|l| l.offset())
+    });
+    Parsed { file, errors }
+}
+
+/// Parses a text into raw s-expressions (for hand-written observation files).
+pub fn parse_sexps(source: &Source) -> (Vec<Sexp>, Vec<SyntaxError>) {
+    let mut errors = Vec::new();
+    let sexps = sexp::parse_sexps(&source.text, &mut errors);
+    (sexps, errors)
+}
+
+/// Reads one s-expression as a task or fact atom (for observation files).
+pub fn read_atom(sexp: &Sexp, what: &str, errors: &mut Vec<SyntaxError>) -> Option<ast::Atom> {
+    forms::read_atom(sexp, what, errors)
+}

@@ -1,0 +1,211 @@
+//! The pest parser and the s-expression tree it produces, with spans.
+
+use pest::Parser as _;
+use pest_derive::Parser;
+
+use super::error::SyntaxError;
+use crate::source::Span;
+
+#[derive(Parser)]
+#[grammar = "../grammar/htn.pest"]
+struct HtnParser;
+
+/// Lists nested deeper than this are refused before pest sees them, because pest parses
+/// recursively and a pathological input must not overflow the stack.
+const MAX_NESTING: usize = 256;
+
+/// One s-expression with its span.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sexp {
+    /// What it is.
+    pub kind: SexpKind,
+    /// Where it is.
+    pub span: Span,
+}
+
+/// The kinds of s-expression.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SexpKind {
+    /// `( … )`.
+    List(Vec<Sexp>),
+    /// A bare symbol, already in canonical (lower-case) form.
+    Symbol(String),
+    /// `?name`, canonical form without the `?`.
+    Variable(String),
+    /// An integer literal.
+    Int(i64),
+    /// A floating-point literal.
+    Float(f64),
+    /// `"text"`, a symbol whose name may hold spaces; canonical (lower-case) form.
+    String(String),
+}
+
+impl Sexp {
+    /// The symbol's name, if this is a symbol or a string.
+    pub fn as_symbol(&self) -> Option<&str> {
+        match &self.kind {
+            SexpKind::Symbol(s) | SexpKind::String(s) => Some(s),
+            _ => None,
+        }
+    }
+
+    /// The items, if this is a list.
+    pub fn as_list(&self) -> Option<&[Sexp]> {
+        match &self.kind {
+            SexpKind::List(items) => Some(items),
+            _ => None,
+        }
+    }
+
+    /// A short description for "expected …, found …" messages.
+    pub fn describe(&self) -> &'static str {
+        match &self.kind {
+            SexpKind::List(items) if items.is_empty() => "an empty list",
+            SexpKind::List(_) => "a list",
+            SexpKind::Symbol(_) => "a symbol",
+            SexpKind::Variable(_) => "a variable",
+            SexpKind::Int(_) | SexpKind::Float(_) => "a number",
+            SexpKind::String(_) => "a string",
+        }
+    }
+}
+
+/// The canonical form of a symbol: SHOP reads symbols case-insensitively, so htnc folds them
+/// to lower case once, here, and nothing later compares case.
+pub fn canonical(text: &str) -> String {
+    text.to_lowercase()
+}
+
+/// Parses a whole text into its top-level s-expressions, collecting every syntax error.
+pub fn parse_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
+    if let Some(span) = too_deep(text) {
+        errors.push(SyntaxError::TooDeep {
+            span,
+            limit: MAX_NESTING,
+        });
+        return Vec::new();
+    }
+    let pairs = match HtnParser::parse(Rule::file, text) {
+        Ok(pairs) => pairs,
+        Err(err) => {
+            // The grammar accepts every input; this arm only guards against a grammar bug.
+            let (start, end) = match err.location {
+                pest::error::InputLocation::Pos(p) => (p, p),
+                pest::error::InputLocation::Span((s, e)) => (s, e),
+            };
+            errors.push(SyntaxError::Unparsable {
+                span: Span::new(start, end),
+            });
+            return Vec::new();
+        }
+    };
+    let mut out = Vec::new();
+    for pair in pairs.flatten().take(1).flat_map(|file| file.into_inner()) {
+        if let Some(sexp) = convert(pair, errors) {
+            out.push(sexp);
+        }
+    }
+    out
+}
+
+fn too_deep(text: &str) -> Option<Span> {
+    let mut depth = 0usize;
+    for (i, b) in text.bytes().enumerate() {
+        match b {
+            b'(' => {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Some(Span::new(i, i + 1));
+                }
+            }
+            b')' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    None
+}
+
+fn convert(pair: pest::iterators::Pair<'_, Rule>, errors: &mut Vec<SyntaxError>) -> Option<Sexp> {
+    let s = pair.as_span();
+    let span = Span::new(s.start(), s.end());
+    let kind = match pair.as_rule() {
+        Rule::list => {
+            let mut items = Vec::new();
+            for inner in pair.into_inner() {
+                if inner.as_rule() == Rule::close {
+                    if inner.as_str().is_empty() {
+                        errors.push(SyntaxError::UnclosedList {
+                            span: Span::new(span.start as usize, span.start as usize + 1),
+                        });
+                    }
+                } else if let Some(sexp) = convert(inner, errors) {
+                    items.push(sexp);
+                }
+            }
+            SexpKind::List(items)
+        }
+        Rule::symbol => SexpKind::Symbol(canonical(pair.as_str())),
+        Rule::variable => {
+            let name = &pair.as_str()[1..];
+            if name.is_empty() {
+                errors.push(SyntaxError::EmptyVariable { span });
+                return None;
+            }
+            SexpKind::Variable(canonical(name))
+        }
+        Rule::string => {
+            let raw = pair.into_inner().next().map_or("", |p| p.as_str());
+            SexpKind::String(canonical(&unescape(raw)))
+        }
+        Rule::number => {
+            let text = pair.as_str();
+            let looks_float = text.contains(['.', 'e', 'E']);
+            match (looks_float, text.parse::<i64>()) {
+                (false, Ok(i)) => SexpKind::Int(i),
+                _ => match text.parse::<f64>() {
+                    Ok(f) if f.is_finite() => SexpKind::Float(f),
+                    _ => {
+                        errors.push(SyntaxError::BadNumber { span });
+                        return None;
+                    }
+                },
+            }
+        }
+        Rule::stray_close => {
+            errors.push(SyntaxError::StrayClose { span });
+            return None;
+        }
+        Rule::unterminated_string => {
+            errors.push(SyntaxError::UnterminatedString {
+                span: Span::new(span.start as usize, span.start as usize + 1),
+            });
+            return None;
+        }
+        Rule::unterminated_comment => {
+            errors.push(SyntaxError::UnterminatedComment {
+                span: Span::new(span.start as usize, span.start as usize + 2),
+            });
+            return None;
+        }
+        _ => return None,
+    };
+    Some(Sexp { kind, span })
+}
+
+fn unescape(raw: &str) -> String {
+    let mut out = String::with_capacity(raw.len());
+    let mut chars = raw.chars();
+    while let Some(c) = chars.next() {
+        if c == '\\' {
+            match chars.next() {
+                Some('n') => out.push('\n'),
+                Some('t') => out.push('\t'),
+                Some(other) => out.push(other),
+                None => {}
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
