@@ -33,10 +33,7 @@ pub enum HtncError {
 impl HtncError {
     /// True for warnings.
     pub fn is_warning(&self) -> bool {
-        matches!(
-            self.severity(),
-            Some(miette::Severity::Warning | miette::Severity::Advice)
-        )
+        matches!(self.severity(), Some(miette::Severity::Warning | miette::Severity::Advice))
     }
 }
 
@@ -51,27 +48,15 @@ pub struct Style {
 
 impl Style {
     /// The stable style of snapshots and pipes: no colour, ASCII, 100 columns.
-    pub const PLAIN: Style = Style {
-        fancy: false,
-        width: 100,
-    };
+    pub const PLAIN: Style = Style { fancy: false, width: 100 };
 }
 
 /// Renders one diagnostic against its source.
 pub fn render(diagnostic: &dyn Diagnostic, source: &Source, style: Style) -> String {
-    let theme = if style.fancy {
-        GraphicalTheme::unicode()
-    } else {
-        GraphicalTheme::ascii()
-    };
-    let handler = GraphicalReportHandler::new_themed(theme)
-        .with_width(style.width)
-        .with_links(false);
+    let theme = if style.fancy { GraphicalTheme::unicode() } else { GraphicalTheme::none() };
+    let handler = GraphicalReportHandler::new_themed(theme).with_width(style.width).with_links(false);
     let named = source.named();
-    let with_source = WithSource {
-        inner: diagnostic,
-        source: &named,
-    };
+    let with_source = WithSource { inner: diagnostic, source: &named };
     let mut out = String::new();
     if handler.render_report(&mut out, &with_source).is_err() {
         out = format!("{diagnostic}\n");

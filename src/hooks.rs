@@ -31,10 +31,7 @@ pub struct Arity {
 impl Arity {
     /// Exactly `n` arguments.
     pub const fn exactly(n: usize) -> Arity {
-        Arity {
-            min: n,
-            max: Some(n),
-        }
+        Arity { min: n, max: Some(n) }
     }
 
     /// `n` or more arguments.
@@ -113,13 +110,7 @@ impl Hooks {
         doc: &'static str,
         f: impl Fn(&[Value]) -> Result<bool, HookError> + Send + Sync + 'static,
     ) -> &mut Self {
-        self.insert(
-            name,
-            arity,
-            HookKind::Test,
-            doc,
-            Arc::new(move |args: &[Value]| f(args).map(Value::Bool)),
-        )
+        self.insert(name, arity, HookKind::Test, doc, Arc::new(move |args: &[Value]| f(args).map(Value::Bool)))
     }
 
     /// Registers a function hook (a term).
@@ -133,25 +124,9 @@ impl Hooks {
         self.insert(name, arity, HookKind::Function, doc, Arc::new(f))
     }
 
-    fn insert(
-        &mut self,
-        name: &str,
-        arity: Arity,
-        kind: HookKind,
-        doc: &'static str,
-        f: Arc<HookFn>,
-    ) -> &mut Self {
+    fn insert(&mut self, name: &str, arity: Arity, kind: HookKind, doc: &'static str, f: Arc<HookFn>) -> &mut Self {
         let name = Symbol::intern(&crate::syntax::canonical(name));
-        self.by_name.insert(
-            name,
-            Arc::new(Hook {
-                name,
-                arity,
-                kind,
-                doc,
-                f,
-            }),
-        );
+        self.by_name.insert(name, Arc::new(Hook { name, arity, kind, doc, f }));
         self
     }
 

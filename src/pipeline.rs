@@ -65,22 +65,15 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
         diagnostics.extend(parsed.errors.into_iter().map(|e| (i, e.into())));
         files.push(parsed.file);
     }
-    let problems: Vec<(usize, &ast::Problem)> = files
-        .iter()
-        .enumerate()
-        .flat_map(|(i, f)| f.problems.iter().map(move |p| (i, p)))
-        .collect();
+    let problems: Vec<(usize, &ast::Problem)> =
+        files.iter().enumerate().flat_map(|(i, f)| f.problems.iter().map(move |p| (i, p))).collect();
     let mut domains = Vec::new();
     for (i, file) in files.iter().enumerate() {
         for d in &file.domains {
             let facts: Vec<(Symbol, usize)> = problems
                 .iter()
                 .filter(|(_, p)| p.domain.text == d.name.text)
-                .flat_map(|(_, p)| {
-                    p.facts
-                        .iter()
-                        .map(|f| (Symbol::intern(&f.name.text), f.args.len()))
-                })
+                .flat_map(|(_, p)| p.facts.iter().map(|f| (Symbol::intern(&f.name.text), f.args.len())))
                 .collect();
             let checked = check::lower(d, hooks, &facts);
             diagnostics.extend(checked.diagnostics.into_iter().map(|e| (i, e.into())));
@@ -89,31 +82,20 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
                 let failed = compiled.diagnostics.iter().any(|e| !e.is_warning());
                 diagnostics.extend(compiled.diagnostics.into_iter().map(|e| (i, e.into())));
                 if !failed {
-                    domains.push(CompiledDomain {
-                        domain,
-                        causes: compiled.causes,
-                        source: i,
-                    });
+                    domains.push(CompiledDomain { domain, causes: compiled.causes, source: i });
                 }
             }
         }
     }
     let mut loaded_problems = Vec::new();
-    let known: Vec<&str> = files
-        .iter()
-        .flat_map(|f| f.domains.iter().map(|d| d.name.text.as_str()))
-        .collect();
+    let known: Vec<&str> = files.iter().flat_map(|f| f.domains.iter().map(|d| d.name.text.as_str())).collect();
     for (i, p) in problems {
-        let Some(di) = domains
-            .iter()
-            .position(|d| d.domain.name.as_str() == p.domain.text)
-        else {
+        let Some(di) = domains.iter().position(|d| d.domain.name.as_str() == p.domain.text) else {
             // A domain that failed to compile has its own diagnostics; do not pile on.
             if !known.contains(&p.domain.text.as_str()) {
                 let help = match crate::suggest::closest(&p.domain.text, known.iter().copied()) {
                     Some(s) => format!("did you mean `{s}`?"),
-                    None => "give the domain file too, e.g. `htnc check DOMAIN.htn PROBLEM.htn`"
-                        .to_string(),
+                    None => "give the domain file too, e.g. `htnc check DOMAIN.htn PROBLEM.htn`".to_string(),
                 };
                 diagnostics.push((
                     i,
@@ -129,26 +111,11 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
             continue;
         };
         match check::lower_problem(p, &domains[di].domain) {
-            Ok(problem) => loaded_problems.push(LoadedProblem {
-                problem,
-                domain: di,
-                source: i,
-            }),
+            Ok(problem) => loaded_problems.push(LoadedProblem { problem, domain: di, source: i }),
             Err(errs) => diagnostics.extend(errs.into_iter().map(|e| (i, e.into()))),
         }
     }
-    diagnostics.sort_by_key(|(i, d)| {
-        (
-            *i,
-            miette::Diagnostic::labels(d)
-                .and_then(|mut l| l.next())
-                .map_or(0, |l| l.offset()),
-        )
-    });
-    Loaded {
-        sources,
-        domains,
-        problems: loaded_problems,
-        diagnostics,
-    }
+    diagnostics
+        .sort_by_key(|(i, d)| (*i, miette::Diagnostic::labels(d).and_then(|mut l| l.next()).map_or(0, |l| l.offset())));
+    Loaded { sources, domains, problems: loaded_problems, diagnostics }
 }

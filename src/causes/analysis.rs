@@ -16,12 +16,10 @@ pub fn nullable(domain: &Domain) -> Vec<bool> {
                 continue;
             };
             let can = methods.iter().any(|m| {
-                domain.methods[m.index()].branches.iter().any(|b| {
-                    b.subtasks
-                        .templates()
-                        .iter()
-                        .all(|c| nullable[c.task.index()])
-                })
+                domain.methods[m.index()]
+                    .branches
+                    .iter()
+                    .any(|b| b.subtasks.templates().iter().all(|c| nullable[c.task.index()]))
             });
             if can {
                 nullable[t] = true;
@@ -49,11 +47,7 @@ fn collect_binds(cond: &Cond, out: &mut Vec<VarId>) {
             let mut sets = items.iter().map(binds);
             if let Some(first) = sets.next() {
                 let rest: Vec<Vec<VarId>> = sets.collect();
-                out.extend(
-                    first
-                        .into_iter()
-                        .filter(|v| rest.iter().all(|s| s.contains(v))),
-                );
+                out.extend(first.into_iter().filter(|v| rest.iter().all(|s| s.contains(v))));
             }
         }
         Cond::Atom(atom) => out.extend(atom.args.iter().filter_map(var)),
@@ -82,10 +76,7 @@ pub fn may_be_unknown(domain: &Domain) -> Vec<Vec<bool>> {
                 fixed.extend(fixed_by_children(branch, &unknown));
                 for (i, t) in method.head.iter().enumerate() {
                     if let Term::Var(v) = t {
-                        if !fixed.contains(v)
-                            && method.vars.is_ignorable(*v)
-                            && !unknown[method.task.index()][i]
-                        {
+                        if !fixed.contains(v) && method.vars.is_ignorable(*v) && !unknown[method.task.index()][i] {
                             unknown[method.task.index()][i] = true;
                             changed = true;
                         }
@@ -126,10 +117,7 @@ pub struct ParamsReport {
 pub fn branch_params(method: &Method, branch: &Branch, unknown: &[Vec<bool>]) -> ParamsReport {
     let pre = binds(&branch.pre);
     let by_children = fixed_by_children(branch, unknown);
-    let mut report = ParamsReport {
-        params: BranchParams::default(),
-        missing: Vec::new(),
-    };
+    let mut report = ParamsReport { params: BranchParams::default(), missing: Vec::new() };
     let mut seen = Vec::new();
     for t in method.head.iter() {
         let Term::Var(v) = t else { continue };

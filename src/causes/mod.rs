@@ -82,10 +82,7 @@ impl Causes {
 
     /// The prefix extended by one more child name, if any entry starts so.
     pub fn step(&self, at: Prefix, child: TaskId) -> Option<Prefix> {
-        self.trie[at.0 as usize]
-            .next
-            .get(&child)
-            .map(|&n| Prefix(n))
+        self.trie[at.0 as usize].next.get(&child).map(|&n| Prefix(n))
     }
 
     /// The entries whose child sequence is exactly this prefix.
@@ -139,9 +136,7 @@ pub enum CausesError {
     #[diagnostic(
         code(htnc::causes::too_many_orders),
         severity(Warning),
-        help(
-            "EXPLAIN recognises only the first {limit} orders; split the unordered group into smaller ones"
-        )
+        help("EXPLAIN recognises only the first {limit} orders; split the unordered group into smaller ones")
     )]
     TooManyOrders {
         /// The bound.
@@ -182,10 +177,7 @@ pub fn compile(domain: &Domain) -> Compiled {
         for (bi, branch) in method.branches.iter().enumerate() {
             let (orders, cut) = branch.subtasks.linearizations(MAX_ORDERS);
             if cut {
-                diagnostics.push(CausesError::TooManyOrders {
-                    limit: MAX_ORDERS,
-                    span: branch.span,
-                });
+                diagnostics.push(CausesError::TooManyOrders { limit: MAX_ORDERS, span: branch.span });
             }
             let info = analysis::branch_params(method, branch, &may_be_unknown);
             for &v in &info.missing {
@@ -198,18 +190,12 @@ pub fn compile(domain: &Domain) -> Compiled {
             }
             per_branch.push(info.params);
             for order in orders {
-                let nullable_at: Vec<usize> = (0..order.len())
-                    .filter(|&i| nullable[order[i].task.index()])
-                    .collect();
+                let nullable_at: Vec<usize> = (0..order.len()).filter(|&i| nullable[order[i].task.index()]).collect();
                 // Every subset of the nullable children may be empty; eliding all of them at
                 // once leaves nothing to observe (that case makes the parent nullable instead).
                 for mask in 0u64..(1u64 << nullable_at.len().min(16)) {
-                    let elide = |i: usize| {
-                        nullable_at
-                            .iter()
-                            .position(|&p| p == i)
-                            .is_some_and(|bit| mask & (1 << bit) != 0)
-                    };
+                    let elide =
+                        |i: usize| nullable_at.iter().position(|&p| p == i).is_some_and(|bit| mask & (1 << bit) != 0);
                     let mut children = Vec::new();
                     let mut elided = Vec::new();
                     for (i, t) in order.iter().enumerate() {
@@ -251,16 +237,5 @@ pub fn compile(domain: &Domain) -> Compiled {
         trie[at].entries.extend_from_slice(ids);
     }
     let max_len = by_children.keys().map(|k| k.len()).max().unwrap_or(0);
-    Compiled {
-        causes: Causes {
-            entries,
-            by_children,
-            trie,
-            nullable,
-            max_len,
-            params,
-            may_be_unknown,
-        },
-        diagnostics,
-    }
+    Compiled { causes: Causes { entries, by_children, trie, nullable, max_len, params, may_be_unknown }, diagnostics }
 }

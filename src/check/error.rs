@@ -58,9 +58,7 @@ pub enum CheckError {
     #[error("method for primitive task `{name}`")]
     #[diagnostic(
         code(htnc::check::method_name),
-        help(
-            "`!` marks primitive tasks, which only operators implement; drop the `!` to make it a compound task"
-        )
+        help("`!` marks primitive tasks, which only operators implement; drop the `!` to make it a compound task")
     )]
     MethodName {
         /// The name.
@@ -115,10 +113,7 @@ pub enum CheckError {
     },
     /// A hook called with the wrong number of arguments.
     #[error("hook `{name}` takes {expected} argument(s), but {found} are given")]
-    #[diagnostic(
-        code(htnc::check::hook_arity),
-        help("see `htnc hooks` for every hook and its arguments")
-    )]
+    #[diagnostic(code(htnc::check::hook_arity), help("see `htnc hooks` for every hook and its arguments"))]
     HookArity {
         /// The hook.
         name: String,
@@ -134,9 +129,7 @@ pub enum CheckError {
     #[error("domain `{name}` is empty")]
     #[diagnostic(
         code(htnc::check::empty_domain),
-        help(
-            "add operators and methods inside the item list: `(defdomain {name} ((:operator …) (:method …)))`"
-        )
+        help("add operators and methods inside the item list: `(defdomain {name} ((:operator …) (:method …)))`")
     )]
     EmptyDomain {
         /// The domain.
@@ -179,9 +172,7 @@ pub enum CheckError {
     #[error("problem {what} must be ground")]
     #[diagnostic(
         code(htnc::check::not_ground),
-        help(
-            "facts and top-level tasks take constants only: replace the variable or hook call by a value"
-        )
+        help("facts and top-level tasks take constants only: replace the variable or hook call by a value")
     )]
     NotGround {
         /// "facts" or "tasks".
@@ -192,10 +183,7 @@ pub enum CheckError {
     },
     /// The same variable bound twice in one `forall` list.
     #[error("variable `?{name}` is listed twice")]
-    #[diagnostic(
-        code(htnc::check::duplicate_variable),
-        help("list each variable of a `forall` once")
-    )]
+    #[diagnostic(code(htnc::check::duplicate_variable), help("list each variable of a `forall` once"))]
     DuplicateVariable {
         /// The variable.
         name: String,

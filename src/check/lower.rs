@@ -16,11 +16,8 @@ use crate::syntax::ast;
 /// initial states checked alongside it, for the "can never hold" warning.
 pub fn lower(domain: &ast::Domain, hooks: &Hooks, facts: &[(Symbol, usize)]) -> Checked {
     let mut cx = Lowerer::new(hooks);
-    if domain.items.is_empty() {
-        cx.errors.push(CheckError::EmptyDomain {
-            name: domain.name.text.clone(),
-            span: domain.span,
-        });
+    if domain.written_items == 0 {
+        cx.errors.push(CheckError::EmptyDomain { name: domain.name.text.clone(), span: domain.span });
     }
     cx.declare_tasks(domain);
     for item in &domain.items {
@@ -35,61 +32,39 @@ pub fn lower(domain: &ast::Domain, hooks: &Hooks, facts: &[(Symbol, usize)]) -> 
         cx.produced[p.index()] = true;
     }
     cx.warn_unproduced();
-    cx.errors.sort_by_key(|e| first_offset(e));
+    cx.errors.sort_by_key(first_offset);
     let failed = cx.errors.iter().any(|e| !e.is_warning());
     let diagnostics = std::mem::take(&mut cx.errors);
     let domain = (!failed).then(|| cx.finish(Symbol::intern(&domain.name.text)));
-    Checked {
-        domain,
-        diagnostics,
-    }
+    Checked { domain, diagnostics }
 }
 
 fn first_offset(e: &CheckError) -> usize {
-    miette::Diagnostic::labels(e)
-        .and_then(|mut l| l.next())
-        .map_or(0, |l| l.offset())
+    miette::Diagnostic::labels(e).and_then(|mut l| l.next()).map_or(0, |l| l.offset())
 }
 
 /// Checks a problem against its (checked) domain.
-pub fn lower_problem(
-    problem: &ast::Problem,
-    domain: &ir::Domain,
-) -> Result<ir::Problem, Vec<CheckError>> {
+pub fn lower_problem(problem: &ast::Problem, domain: &ir::Domain) -> Result<ir::Problem, Vec<CheckError>> {
     let mut errors = Vec::new();
     let mut facts = Vec::with_capacity(problem.facts.len());
     for fact in &problem.facts {
         if let Some(args) = ground_args(&fact.args, "facts", &mut errors) {
-            facts.push(ir::Fact {
-                pred: Symbol::intern(&fact.name.text),
-                args,
-            });
+            facts.push(ir::Fact { pred: Symbol::intern(&fact.name.text), args });
         }
     }
     let tasks = lower_ground_network(&problem.tasks, domain, &mut errors);
     match tasks {
-        Some(tasks) if errors.is_empty() => Ok(ir::Problem {
-            name: Symbol::intern(&problem.name.text),
-            facts,
-            tasks,
-        }),
+        Some(tasks) if errors.is_empty() => Ok(ir::Problem { name: Symbol::intern(&problem.name.text), facts, tasks }),
         _ => Err(errors),
     }
 }
 
-fn ground_args(
-    args: &[ast::Term],
-    what: &'static str,
-    errors: &mut Vec<CheckError>,
-) -> Option<Box<[ir::Value]>> {
+fn ground_args(args: &[ast::Term], what: &'static str, errors: &mut Vec<CheckError>) -> Option<Box<[ir::Value]>> {
     let mut out = Vec::with_capacity(args.len());
     for arg in args {
         match constant(arg) {
             Some(v) => out.push(v),
-            None => errors.push(CheckError::NotGround {
-                what,
-                span: arg.span(),
-            }),
+            None => errors.push(CheckError::NotGround { what, span: arg.span() }),
         }
     }
     (out.len() == args.len()).then(|| out.into())
@@ -104,19 +79,12 @@ fn constant(term: &ast::Term) -> Option<ir::Value> {
     }
 }
 
-fn lower_ground_network(
-    net: &ast::Network,
-    domain: &ir::Domain,
-    errors: &mut Vec<CheckError>,
-) -> Option<ir::Network> {
+fn lower_ground_network(net: &ast::Network, domain: &ir::Domain, errors: &mut Vec<CheckError>) -> Option<ir::Network> {
     match net {
         ast::Network::Task(atom) => {
             let name = Symbol::intern(&atom.name.text);
             let Some(task) = domain.task(name) else {
-                errors.push(unknown_task(
-                    &atom.name,
-                    domain.tasks.iter().map(|t| t.name.as_str()),
-                ));
+                errors.push(unknown_task(&atom.name, domain.tasks.iter().map(|t| t.name.as_str())));
                 return None;
             };
             let def = &domain.tasks[task.index()];
@@ -138,10 +106,8 @@ fn lower_ground_network(
             }))
         }
         ast::Network::Ordered(items, _) | ast::Network::Unordered(items, _) => {
-            let lowered: Vec<Option<ir::Network>> = items
-                .iter()
-                .map(|n| lower_ground_network(n, domain, errors))
-                .collect();
+            let lowered: Vec<Option<ir::Network>> =
+                items.iter().map(|n| lower_ground_network(n, domain, errors)).collect();
             let lowered: Box<[ir::Network]> = lowered.into_iter().collect::<Option<_>>()?;
             Some(if matches!(net, ast::Network::Ordered(..)) {
                 ir::Network::Ordered(lowered)
@@ -156,17 +122,10 @@ fn unknown_task<'a>(name: &ast::Name, known: impl IntoIterator<Item = &'a str>) 
     let known: Vec<&str> = known.into_iter().collect();
     let help = match closest(&name.text, known.iter().copied()) {
         Some(s) => format!("did you mean `{s}`?"),
-        None if name.text.starts_with('!') => format!(
-            "define it with `(:operator ({} …) PRE DELETE ADD)`",
-            name.text
-        ),
+        None if name.text.starts_with('!') => format!("define it with `(:operator ({} …) PRE DELETE ADD)`", name.text),
         None => format!("define it with `(:method ({} …) PRE SUBTASKS)`", name.text),
     };
-    CheckError::UnknownTask {
-        name: name.text.clone(),
-        span: name.span,
-        help,
-    }
+    CheckError::UnknownTask { name: name.text.clone(), span: name.span, help }
 }
 
 struct Lowerer<'a> {
@@ -197,19 +156,11 @@ struct Scope {
 
 impl Scope {
     fn new() -> Scope {
-        Scope {
-            vars: Vars::default(),
-            visible: Vec::new(),
-            bound: Vec::new(),
-        }
+        Scope { vars: Vars::default(), visible: Vec::new(), bound: Vec::new() }
     }
 
     fn lookup(&self, name: Symbol) -> Option<VarId> {
-        self.visible
-            .iter()
-            .rev()
-            .find(|(n, _)| *n == name)
-            .map(|&(_, v)| v)
+        self.visible.iter().rev().find(|(n, _)| *n == name).map(|&(_, v)| v)
     }
 
     fn fresh(&mut self, name: Symbol, span: Span) -> VarId {
@@ -223,8 +174,7 @@ impl Scope {
 
     fn var(&mut self, name: &ast::Name) -> VarId {
         let sym = Symbol::intern(&name.text);
-        self.lookup(sym)
-            .unwrap_or_else(|| self.fresh(sym, name.span))
+        self.lookup(sym).unwrap_or_else(|| self.fresh(sym, name.span))
     }
 }
 
@@ -258,16 +208,10 @@ impl<'a> Lowerer<'a> {
             };
             let name = Symbol::intern(&head.name.text);
             if is_operator && !name.is_primitive() {
-                self.errors.push(CheckError::OperatorName {
-                    name: head.name.text.clone(),
-                    span: head.name.span,
-                });
+                self.errors.push(CheckError::OperatorName { name: head.name.text.clone(), span: head.name.span });
             }
             if !is_operator && name.is_primitive() {
-                self.errors.push(CheckError::MethodName {
-                    name: head.name.text.clone(),
-                    span: head.name.span,
-                });
+                self.errors.push(CheckError::MethodName { name: head.name.text.clone(), span: head.name.span });
             }
             if is_operator {
                 if let Some(&first) = operator_at.get(&name) {
@@ -300,12 +244,7 @@ impl<'a> Lowerer<'a> {
                     } else {
                         TaskKind::Compound(Vec::new())
                     };
-                    self.tasks.push(ir::Task {
-                        name,
-                        arity: head.args.len(),
-                        kind,
-                        span: head.span,
-                    });
+                    self.tasks.push(ir::Task { name, arity: head.args.len(), kind, span: head.span });
                     self.task_index.insert(name, id);
                 }
             }
@@ -333,11 +272,7 @@ impl<'a> Lowerer<'a> {
                 Some(s) => format!("did you mean `{s}`?"),
                 None => "register it with `Hooks::test` or `Hooks::function` before compiling; `htnc hooks` lists the built-in ones".to_string(),
             };
-            self.errors.push(CheckError::UnknownHook {
-                name: name.text.clone(),
-                span: name.span,
-                help,
-            });
+            self.errors.push(CheckError::UnknownHook { name: name.text.clone(), span: name.span, help });
             return None;
         };
         if !hook.arity.accepts(nargs) {
@@ -380,20 +315,10 @@ impl<'a> Lowerer<'a> {
                 let args: Vec<Option<Term>> = call
                     .args
                     .iter()
-                    .map(|a| {
-                        self.term(
-                            a,
-                            scope,
-                            Some("a hook's arguments must be bound when it is called"),
-                        )
-                    })
+                    .map(|a| self.term(a, scope, Some("a hook's arguments must be bound when it is called")))
                     .collect();
                 let args: Box<[Term]> = args.into_iter().collect::<Option<_>>()?;
-                Term::Call(Box::new(ir::HookCall {
-                    hook: hook?,
-                    args,
-                    span: call.span,
-                }))
+                Term::Call(Box::new(ir::HookCall { hook: hook?, args, span: call.span }))
             }
             other => Term::Const(constant(other).expect("symbols and numbers are constants")),
         })
@@ -410,8 +335,7 @@ impl<'a> Lowerer<'a> {
     fn cond(&mut self, c: &ast::Cond, scope: &mut Scope) -> Option<ir::Cond> {
         Some(match c {
             ast::Cond::And(items, _) => {
-                let lowered: Vec<Option<ir::Cond>> =
-                    items.iter().map(|i| self.cond(i, scope)).collect();
+                let lowered: Vec<Option<ir::Cond>> = items.iter().map(|i| self.cond(i, scope)).collect();
                 ir::Cond::And(lowered.into_iter().collect::<Option<_>>()?)
             }
             ast::Cond::Or(items, _) => {
@@ -425,11 +349,9 @@ impl<'a> Lowerer<'a> {
                     let b = scope.bound.clone();
                     after = Some(match after {
                         None => b,
-                        Some(a) => a
-                            .iter()
-                            .zip(b.iter().chain(std::iter::repeat(&false)))
-                            .map(|(x, y)| *x && *y)
-                            .collect(),
+                        Some(a) => {
+                            a.iter().zip(b.iter().chain(std::iter::repeat(&false))).map(|(x, y)| *x && *y).collect()
+                        }
                     });
                 }
                 scope.bound = before;
@@ -443,9 +365,7 @@ impl<'a> Lowerer<'a> {
                 scope.bound.resize(scope.vars.len(), false);
                 ir::Cond::Or(lowered.into_iter().collect::<Option<_>>()?)
             }
-            ast::Cond::Not(inner, _) => ir::Cond::Not(Box::new(
-                self.local(scope, |cx, scope| cx.cond(inner, scope))?,
-            )),
+            ast::Cond::Not(inner, _) => ir::Cond::Not(Box::new(self.local(scope, |cx, scope| cx.cond(inner, scope))?)),
             ast::Cond::Imply(a, b, _) => {
                 let na = self.local(scope, |cx, scope| cx.cond(a, scope));
                 let nb = self.local(scope, |cx, scope| cx.cond(b, scope));
@@ -455,10 +375,7 @@ impl<'a> Lowerer<'a> {
                 let mark = scope.visible.len();
                 for (i, v) in vars.iter().enumerate() {
                     if vars[..i].iter().any(|w| w.text == v.text) {
-                        self.errors.push(CheckError::DuplicateVariable {
-                            name: v.text.clone(),
-                            span: v.span,
-                        });
+                        self.errors.push(CheckError::DuplicateVariable { name: v.text.clone(), span: v.span });
                     }
                     scope.fresh(Symbol::intern(&v.text), v.span);
                 }
@@ -489,30 +406,18 @@ impl<'a> Lowerer<'a> {
                 if self.hooks.get(name).is_some() {
                     return self.test(&atom.name, &atom.args, atom.span, scope);
                 }
-                let args: Vec<Option<Term>> = atom
-                    .args
-                    .iter()
-                    .map(|a| self.term(a, scope, None))
-                    .collect();
+                let args: Vec<Option<Term>> = atom.args.iter().map(|a| self.term(a, scope, None)).collect();
                 let args: Box<[Term]> = args.into_iter().collect::<Option<_>>()?;
                 self.bind_vars(&args, scope);
                 let pred = self.pred(name, args.len(), atom.span);
                 self.used_at[pred.index()].get_or_insert(atom.span);
-                ir::Cond::Atom(ir::Atom {
-                    pred,
-                    args,
-                    span: atom.span,
-                })
+                ir::Cond::Atom(ir::Atom { pred, args, span: atom.span })
             }
         })
     }
 
     /// Lowers a sub-condition whose bindings do not escape (inside `not`, `forall`, `imply`).
-    fn local<T>(
-        &mut self,
-        scope: &mut Scope,
-        f: impl FnOnce(&mut Self, &mut Scope) -> Option<T>,
-    ) -> Option<T> {
+    fn local<T>(&mut self, scope: &mut Scope, f: impl FnOnce(&mut Self, &mut Scope) -> Option<T>) -> Option<T> {
         let before = scope.bound.clone();
         let out = f(self, scope);
         let n = scope.bound.len();
@@ -521,38 +426,18 @@ impl<'a> Lowerer<'a> {
         out
     }
 
-    fn test(
-        &mut self,
-        name: &ast::Name,
-        args: &[ast::Term],
-        span: Span,
-        scope: &mut Scope,
-    ) -> Option<ir::Cond> {
+    fn test(&mut self, name: &ast::Name, args: &[ast::Term], span: Span, scope: &mut Scope) -> Option<ir::Cond> {
         let hook = self.hook(name, args.len(), span);
         let lowered: Vec<Option<Term>> = args
             .iter()
-            .map(|a| {
-                self.term(
-                    a,
-                    scope,
-                    Some("a hook's arguments must be bound when it is called"),
-                )
-            })
+            .map(|a| self.term(a, scope, Some("a hook's arguments must be bound when it is called")))
             .collect();
         let args: Box<[Term]> = lowered.into_iter().collect::<Option<_>>()?;
-        Some(ir::Cond::Test(ir::HookCall {
-            hook: hook?,
-            args,
-            span,
-        }))
+        Some(ir::Cond::Test(ir::HookCall { hook: hook?, args, span }))
     }
 
     fn head(&mut self, head: &ast::Atom, scope: &mut Scope) -> Option<Box<[Term]>> {
-        let lowered: Vec<Option<Term>> = head
-            .args
-            .iter()
-            .map(|a| self.term(a, scope, None))
-            .collect();
+        let lowered: Vec<Option<Term>> = head.args.iter().map(|a| self.term(a, scope, None)).collect();
         let terms: Box<[Term]> = lowered.into_iter().collect::<Option<_>>()?;
         self.bind_vars(&terms, scope);
         Some(terms)
@@ -565,42 +450,30 @@ impl<'a> Lowerer<'a> {
         let mut scope = Scope::new();
         let head = self.head(&op.head, &mut scope);
         let pre = self.cond(&op.pre, &mut scope);
-        let effects = |cx: &mut Self,
-                       atoms: &[ast::Atom],
-                       scope: &mut Scope,
-                       produce: bool|
-         -> Option<Box<[ir::Atom]>> {
-            let lowered: Vec<Option<ir::Atom>> = atoms
-                .iter()
-                .map(|a| {
-                    let args: Vec<Option<Term>> = a
-                        .args
-                        .iter()
-                        .map(|t| cx.term(t, scope, Some("used in an effect")))
-                        .collect();
-                    let args: Box<[Term]> = args.into_iter().collect::<Option<_>>()?;
-                    let pred = cx.pred(Symbol::intern(&a.name.text), args.len(), a.span);
-                    if produce {
-                        cx.produced[pred.index()] = true;
-                    }
-                    Some(ir::Atom {
-                        pred,
-                        args,
-                        span: a.span,
+        let effects =
+            |cx: &mut Self, atoms: &[ast::Atom], scope: &mut Scope, produce: bool| -> Option<Box<[ir::Atom]>> {
+                let lowered: Vec<Option<ir::Atom>> = atoms
+                    .iter()
+                    .map(|a| {
+                        let args: Vec<Option<Term>> =
+                            a.args.iter().map(|t| cx.term(t, scope, Some("used in an effect"))).collect();
+                        let args: Box<[Term]> = args.into_iter().collect::<Option<_>>()?;
+                        let pred = cx.pred(Symbol::intern(&a.name.text), args.len(), a.span);
+                        if produce {
+                            cx.produced[pred.index()] = true;
+                        }
+                        Some(ir::Atom { pred, args, span: a.span })
                     })
-                })
-                .collect();
-            lowered.into_iter().collect()
-        };
+                    .collect();
+                lowered.into_iter().collect()
+            };
         let delete = effects(self, &op.delete, &mut scope, false);
         let add = effects(self, &op.add, &mut scope, true);
         let cost = match &op.cost {
             Some(c) => self.term(c, &mut scope, Some("used in the cost")),
             None => Some(Term::Const(ir::Value::Int(1))),
         };
-        let (Some(head), Some(pre), Some(delete), Some(add), Some(cost)) =
-            (head, pre, delete, add, cost)
-        else {
+        let (Some(head), Some(pre), Some(delete), Some(add), Some(cost)) = (head, pre, delete, add, cost) else {
             return;
         };
         let id = ir::OperatorId(self.operators.len() as u32);
@@ -609,16 +482,7 @@ impl<'a> Lowerer<'a> {
                 *slot = id;
             }
         }
-        self.operators.push(ir::Operator {
-            task,
-            head,
-            vars: scope.vars,
-            pre,
-            delete,
-            add,
-            cost,
-            span: op.span,
-        });
+        self.operators.push(ir::Operator { task, head, vars: scope.vars, pre, delete, add, cost, span: op.span });
     }
 
     fn lower_method(&mut self, m: &ast::Method) {
@@ -655,13 +519,7 @@ impl<'a> Lowerer<'a> {
         if let TaskKind::Compound(ms) = &mut self.tasks[task.index()].kind {
             ms.push(id);
         }
-        self.methods.push(ir::Method {
-            task,
-            head,
-            vars: scope.vars,
-            branches,
-            span: m.span,
-        });
+        self.methods.push(ir::Method { task, head, vars: scope.vars, branches, span: m.span });
     }
 
     fn network(&mut self, net: &ast::Network, scope: &mut Scope) -> Option<ir::Network> {
@@ -669,8 +527,7 @@ impl<'a> Lowerer<'a> {
             ast::Network::Task(atom) => {
                 let name = Symbol::intern(&atom.name.text);
                 let Some(&task) = self.task_index.get(&name) else {
-                    let known: Vec<&'static str> =
-                        self.tasks.iter().map(|t| t.name.as_str()).collect();
+                    let known: Vec<&'static str> = self.tasks.iter().map(|t| t.name.as_str()).collect();
                     self.errors.push(unknown_task(&atom.name, known));
                     return None;
                 };
@@ -686,21 +543,13 @@ impl<'a> Lowerer<'a> {
                     });
                     return None;
                 }
-                let args: Vec<Option<Term>> = atom
-                    .args
-                    .iter()
-                    .map(|a| self.term(a, scope, Some("used in a subtask")))
-                    .collect();
+                let args: Vec<Option<Term>> =
+                    atom.args.iter().map(|a| self.term(a, scope, Some("used in a subtask"))).collect();
                 let args: Box<[Term]> = args.into_iter().collect::<Option<_>>()?;
-                Some(ir::Network::Task(ir::TaskTemplate {
-                    task,
-                    args,
-                    span: atom.span,
-                }))
+                Some(ir::Network::Task(ir::TaskTemplate { task, args, span: atom.span }))
             }
             ast::Network::Ordered(items, _) | ast::Network::Unordered(items, _) => {
-                let lowered: Vec<Option<ir::Network>> =
-                    items.iter().map(|n| self.network(n, scope)).collect();
+                let lowered: Vec<Option<ir::Network>> = items.iter().map(|n| self.network(n, scope)).collect();
                 let lowered: Box<[ir::Network]> = lowered.into_iter().collect::<Option<_>>()?;
                 Some(if matches!(net, ast::Network::Ordered(..)) {
                     ir::Network::Ordered(lowered)
@@ -723,25 +572,12 @@ impl<'a> Lowerer<'a> {
         for b in &a.branches {
             scope.bound.clone_from(&head_bound);
             scope.bound.resize(scope.vars.len(), false);
-            branches.push((
-                b.label.as_ref().map(|l| Symbol::intern(&l.text)),
-                self.cond(&b.tail, &mut scope),
-            ));
+            branches.push((b.label.as_ref().map(|l| Symbol::intern(&l.text)), self.cond(&b.tail, &mut scope)));
         }
-        let Some(branches) = branches
-            .into_iter()
-            .map(|(l, c)| c.map(|c| (l, c)))
-            .collect::<Option<Vec<_>>>()
-        else {
+        let Some(branches) = branches.into_iter().map(|(l, c)| c.map(|c| (l, c))).collect::<Option<Vec<_>>>() else {
             return;
         };
-        self.axioms.push(ir::Axiom {
-            pred,
-            head,
-            vars: scope.vars,
-            branches,
-            span: a.span,
-        });
+        self.axioms.push(ir::Axiom { pred, head, vars: scope.vars, branches, span: a.span });
     }
 
     fn warn_unproduced(&mut self) {

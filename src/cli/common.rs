@@ -21,31 +21,18 @@ pub enum Format {
 
 /// Reads a file as a source named by the path as given.
 pub fn read(path: &Path) -> Result<Source, CliError> {
-    Source::read(path).map_err(|source| CliError::Io {
-        path: path.display().to_string(),
-        source,
-    })
+    Source::read(path).map_err(|source| CliError::Io { path: path.display().to_string(), source })
 }
 
 /// Loads files with the built-in hooks.
 pub fn load(paths: &[PathBuf]) -> Result<Loaded, CliError> {
-    let sources = paths
-        .iter()
-        .map(|p| read(p))
-        .collect::<Result<Vec<_>, _>>()?;
+    let sources = paths.iter().map(|p| read(p)).collect::<Result<Vec<_>, _>>()?;
     Ok(htnc::load(sources, &Hooks::builtin()))
 }
 
 /// The style for stderr: fancy on a terminal, plain when piped.
 pub fn style() -> Style {
-    if std::io::stderr().is_terminal() {
-        Style {
-            fancy: true,
-            width: 100,
-        }
-    } else {
-        Style::PLAIN
-    }
+    if std::io::stderr().is_terminal() { Style { fancy: true, width: 100 } } else { Style::PLAIN }
 }
 
 /// Prints every diagnostic to stderr; returns whether any was an error.
@@ -59,8 +46,7 @@ pub fn report(loaded: &Loaded) -> bool {
 
 /// Pretty JSON with a final newline.
 pub fn json(value: &impl serde::Serialize) -> String {
-    let mut s =
-        serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
+    let mut s = serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
     s.push('\n');
     s
 }

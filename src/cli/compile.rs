@@ -42,16 +42,11 @@ impl Compile {
             return Ok(ExitCode::from(1));
         }
         let Some(d) = loaded.domains.first() else {
-            return Err(CliError::Usage(format!(
-                "{} holds no domain",
-                self.domain.display()
-            )));
+            return Err(CliError::Usage(format!("{} holds no domain", self.domain.display())));
         };
         let out = match (self.emit, self.format) {
             (Emit::Planner, Format::Json) => common::json(&tables::planner_json(&d.domain)),
-            (Emit::Causes, Format::Json) => {
-                common::json(&tables::causes_json(&d.domain, &d.causes))
-            }
+            (Emit::Causes, Format::Json) => common::json(&tables::causes_json(&d.domain, &d.causes)),
             (Emit::Planner, _) => tables::planner_text(&d.domain),
             (Emit::Causes, _) => tables::causes_text(&d.domain, &d.causes),
         };

@@ -18,13 +18,7 @@ impl HooksCmd {
                 HookKind::Test => "test",
                 HookKind::Function => "function",
             };
-            println!(
-                "{:<10} {:<8} args: {:<10} {}",
-                hook.name.as_str(),
-                kind,
-                hook.arity.to_string(),
-                hook.doc
-            );
+            println!("{:<10} {:<8} args: {:<10} {}", hook.name.as_str(), kind, hook.arity.to_string(), hook.doc);
         }
         Ok(ExitCode::SUCCESS)
     }

@@ -161,9 +161,7 @@ impl Network {
     fn collect<'a>(&'a self, out: &mut Vec<&'a TaskTemplate>) {
         match self {
             Network::Task(t) => out.push(t),
-            Network::Ordered(items) | Network::Unordered(items) => {
-                items.iter().for_each(|n| n.collect(out))
-            }
+            Network::Ordered(items) | Network::Unordered(items) => items.iter().for_each(|n| n.collect(out)),
         }
     }
 
@@ -197,8 +195,7 @@ impl Network {
                 acc
             }
             Network::Unordered(items) => {
-                let members: Vec<Vec<Vec<&TaskTemplate>>> =
-                    items.iter().map(|i| i.linearize(limit, cut)).collect();
+                let members: Vec<Vec<Vec<&TaskTemplate>>> = items.iter().map(|i| i.linearize(limit, cut)).collect();
                 let mut out = Vec::new();
                 let mut perm: Vec<usize> = (0..members.len()).collect();
                 permutations(&mut perm, 0, &mut |order| {
@@ -390,11 +387,7 @@ impl Domain {
             Some(l) => l.as_str().to_string(),
             None => {
                 let task = &self.tasks[m.task.index()];
-                let nth = self
-                    .methods_of(m.task)
-                    .iter()
-                    .position(|&x| x == method)
-                    .unwrap_or(0);
+                let nth = self.methods_of(m.task).iter().position(|&x| x == method).unwrap_or(0);
                 format!("{}-{}.{}", task.name.as_str(), nth + 1, branch + 1)
             }
         }

@@ -19,11 +19,7 @@ static TABLE: LazyLock<RwLock<IndexSet<&'static str>>> = LazyLock::new(Default::
 impl Symbol {
     /// Interns a name that is already canonical.
     pub fn intern(name: &str) -> Symbol {
-        if let Some(i) = TABLE
-            .read()
-            .unwrap_or_else(|e| e.into_inner())
-            .get_index_of(name)
-        {
+        if let Some(i) = TABLE.read().unwrap_or_else(|e| e.into_inner()).get_index_of(name) {
             return Symbol(i as u32);
         }
         let mut table = TABLE.write().unwrap_or_else(|e| e.into_inner());

@@ -59,9 +59,7 @@ impl PartialEq for Value {
             (Value::Sym(a), Value::Sym(b)) => a == b,
             (Value::Int(a), Value::Int(b)) => a == b,
             (Value::Float(a), Value::Float(b)) => a == b,
-            (Value::Int(a), Value::Float(b)) | (Value::Float(b), Value::Int(a)) => {
-                integral(*b) == Some(*a)
-            }
+            (Value::Int(a), Value::Float(b)) | (Value::Float(b), Value::Int(a)) => integral(*b) == Some(*a),
             (Value::Bool(a), Value::Bool(b)) => a == b,
             (Value::List(a), Value::List(b)) => a == b,
             _ => false,
@@ -136,19 +134,12 @@ impl Value {
             serde_json::Value::String(s) => Value::sym(&crate::syntax::canonical(s)),
             serde_json::Value::Number(n) => match n.as_i64() {
                 Some(i) if !n.is_f64() => Value::Int(i),
-                _ => Value::Float(
-                    n.as_f64()
-                        .ok_or(JsonValueError::Unsupported("this number"))?,
-                ),
+                _ => Value::Float(n.as_f64().ok_or(JsonValueError::Unsupported("this number"))?),
             },
             serde_json::Value::Bool(b) => Value::Bool(*b),
-            serde_json::Value::Array(items) => Value::List(
-                items
-                    .iter()
-                    .map(Value::from_json)
-                    .collect::<Result<Vec<_>, _>>()?
-                    .into(),
-            ),
+            serde_json::Value::Array(items) => {
+                Value::List(items.iter().map(Value::from_json).collect::<Result<Vec<_>, _>>()?.into())
+            }
             serde_json::Value::Null => return Err(JsonValueError::Unsupported("null")),
             serde_json::Value::Object(_) => return Err(JsonValueError::Unsupported("an object")),
         })

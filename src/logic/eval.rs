@@ -48,13 +48,7 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Calls `k` once per solution of `cond`, with the frame at `base` bound accordingly.
-    pub fn satisfy(
-        &self,
-        env: &mut Env,
-        cond: &Cond,
-        base: usize,
-        k: &mut dyn FnMut(&mut Env) -> Flow,
-    ) -> Flow {
+    pub fn satisfy(&self, env: &mut Env, cond: &Cond, base: usize, k: &mut dyn FnMut(&mut Env) -> Flow) -> Flow {
         self.cond(env, cond, base, 0, k)
     }
 
@@ -74,9 +68,7 @@ impl<'a> Evaluator<'a> {
     pub fn value(&self, env: &Env, term: &Term, base: usize) -> Result<Value, EvalError> {
         match self.resolve(env, term, base)? {
             Resolved::Val(v) => Ok(v),
-            Resolved::Var(_) => Err(EvalError::Unbound {
-                span: term_span(term),
-            }),
+            Resolved::Var(_) => Err(EvalError::Unbound { span: term_span(term) }),
         }
     }
 
@@ -102,10 +94,7 @@ impl<'a> Evaluator<'a> {
             match self.resolve(env, a, base)? {
                 Resolved::Val(v) => args.push(v),
                 Resolved::Var(_) => {
-                    return Err(EvalError::UnboundHookArgument {
-                        hook: hook.name.to_string(),
-                        span: call.span,
-                    });
+                    return Err(EvalError::UnboundHookArgument { hook: hook.name.to_string(), span: call.span });
                 }
             }
         }
@@ -117,23 +106,13 @@ impl<'a> Evaluator<'a> {
                 message: format!("returned a non-finite number ({f})"),
             }),
             Ok(v) => Ok(v),
-            Err(e) => Err(EvalError::Hook {
-                hook: hook.name.to_string(),
-                span: call.span,
-                args: render(&args),
-                message: e.0,
-            }),
+            Err(e) => {
+                Err(EvalError::Hook { hook: hook.name.to_string(), span: call.span, args: render(&args), message: e.0 })
+            }
         }
     }
 
-    fn cond(
-        &self,
-        env: &mut Env,
-        cond: &Cond,
-        base: usize,
-        depth: usize,
-        k: &mut dyn FnMut(&mut Env) -> Flow,
-    ) -> Flow {
+    fn cond(&self, env: &mut Env, cond: &Cond, base: usize, depth: usize, k: &mut dyn FnMut(&mut Env) -> Flow) -> Flow {
         match cond {
             Cond::And(items) => self.and(env, items, base, depth, k),
             Cond::Or(items) => {
@@ -144,9 +123,7 @@ impl<'a> Evaluator<'a> {
             }
             Cond::Not(inner) => {
                 let mark = env.mark();
-                let flow = self.cond(env, inner, base, depth, &mut |_| {
-                    ControlFlow::Break(Stop::Done)
-                });
+                let flow = self.cond(env, inner, base, depth, &mut |_| ControlFlow::Break(Stop::Done));
                 env.undo(mark);
                 match flow {
                     ControlFlow::Continue(()) => k(env),
@@ -158,8 +135,7 @@ impl<'a> Evaluator<'a> {
                 let mark = env.mark();
                 let flow = self.cond(env, a, base, depth, &mut |env| {
                     let inner = env.mark();
-                    let found =
-                        self.cond(env, b, base, depth, &mut |_| ControlFlow::Break(Stop::Done));
+                    let found = self.cond(env, b, base, depth, &mut |_| ControlFlow::Break(Stop::Done));
                     env.undo(inner);
                     match found {
                         // A binding of `a` without `b`: the forall fails.
@@ -189,11 +165,7 @@ impl<'a> Evaluator<'a> {
                     }
                     (Resolved::Var(c), Resolved::Var(d)) => env.unify_cells(*c, *d),
                 };
-                let flow = if ok {
-                    k(env)
-                } else {
-                    ControlFlow::Continue(())
-                };
+                let flow = if ok { k(env) } else { ControlFlow::Continue(()) };
                 env.undo(mark);
                 flow
             }
@@ -206,11 +178,7 @@ impl<'a> Evaluator<'a> {
                     Err(e) => return ControlFlow::Break(Stop::Error(e)),
                 };
                 let mark = env.mark();
-                let flow = if env.unify_value(base + var.0 as usize, &v) {
-                    k(env)
-                } else {
-                    ControlFlow::Continue(())
-                };
+                let flow = if env.unify_value(base + var.0 as usize, &v) { k(env) } else { ControlFlow::Continue(()) };
                 env.undo(mark);
                 flow
             }
@@ -241,20 +209,11 @@ impl<'a> Evaluator<'a> {
         match items {
             [] => k(env),
             [only] => self.cond(env, only, base, depth, k),
-            [first, rest @ ..] => self.cond(env, first, base, depth, &mut |env| {
-                self.and(env, rest, base, depth, k)
-            }),
+            [first, rest @ ..] => self.cond(env, first, base, depth, &mut |env| self.and(env, rest, base, depth, k)),
         }
     }
 
-    fn atom(
-        &self,
-        env: &mut Env,
-        atom: &Atom,
-        base: usize,
-        depth: usize,
-        k: &mut dyn FnMut(&mut Env) -> Flow,
-    ) -> Flow {
+    fn atom(&self, env: &mut Env, atom: &Atom, base: usize, depth: usize, k: &mut dyn FnMut(&mut Env) -> Flow) -> Flow {
         let mut args = Vec::with_capacity(atom.args.len());
         for t in atom.args.iter() {
             match self.resolve(env, t, base) {
@@ -282,24 +241,13 @@ impl<'a> Evaluator<'a> {
                     Resolved::Val(x) => x == v,
                     Resolved::Var(c) => env.unify_value(*c, v),
                 });
-                let flow = if ok {
-                    k(env)
-                } else {
-                    ControlFlow::Continue(())
-                };
+                let flow = if ok { k(env) } else { ControlFlow::Continue(()) };
                 env.undo(mark);
                 flow?;
             }
         }
         for &ax in &self.domain.axioms_of[atom.pred.index()] {
-            self.axiom(
-                env,
-                &self.domain.axioms[ax.index()],
-                &args,
-                atom,
-                depth + 1,
-                k,
-            )?;
+            self.axiom(env, &self.domain.axioms[ax.index()], &args, atom, depth + 1, k)?;
         }
         ControlFlow::Continue(())
     }
@@ -372,8 +320,5 @@ fn term_span(term: &Term) -> crate::source::Span {
 }
 
 fn render(args: &[Value]) -> String {
-    args.iter()
-        .map(Value::to_string)
-        .collect::<Vec<_>>()
-        .join(" ")
+    args.iter().map(Value::to_string).collect::<Vec<_>>().join(" ")
 }

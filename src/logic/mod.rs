@@ -63,10 +63,7 @@ pub enum EvalError {
     },
     /// An `assign` of an unbound term.
     #[error("the value to assign is not bound")]
-    #[diagnostic(
-        code(htnc::eval::unbound),
-        help("bind the variables of the assigned term first")
-    )]
+    #[diagnostic(code(htnc::eval::unbound), help("bind the variables of the assigned term first"))]
     Unbound {
         /// Where.
         #[label("unbound here")]
@@ -76,9 +73,7 @@ pub enum EvalError {
     #[error("axioms for `{pred}` recurse more than {limit} deep")]
     #[diagnostic(
         code(htnc::eval::axiom_recursion),
-        help(
-            "an axiom that calls itself needs a base case that is tried first, and arguments that shrink"
-        )
+        help("an axiom that calls itself needs a base case that is tried first, and arguments that shrink")
     )]
     AxiomDepth {
         /// The predicate.

@@ -20,10 +20,7 @@ pub struct State {
 impl State {
     /// An empty state for a domain.
     pub fn new(domain: &Domain) -> State {
-        State {
-            by_pred: vec![FactSet::default(); domain.predicates.len()],
-            other: IndexMap::new(),
-        }
+        State { by_pred: vec![FactSet::default(); domain.predicates.len()], other: IndexMap::new() }
     }
 
     /// A state holding these facts, in order.
@@ -39,11 +36,7 @@ impl State {
     pub fn insert_fact(&mut self, domain: &Domain, pred: Symbol, args: Args) -> bool {
         match domain.predicate(pred, args.len()) {
             Some(p) => self.insert(p, args),
-            None => self
-                .other
-                .entry((pred, args.len()))
-                .or_default()
-                .insert(args),
+            None => self.other.entry((pred, args.len())).or_default().insert(args),
         }
     }
 
@@ -64,9 +57,7 @@ impl State {
 
     /// Removes a fact; its former position, if it was there (for undoing).
     pub fn remove(&mut self, pred: PredId, args: &[Value]) -> Option<usize> {
-        self.by_pred[pred.index()]
-            .shift_remove_full(args)
-            .map(|(i, _)| i)
+        self.by_pred[pred.index()].shift_remove_full(args).map(|(i, _)| i)
     }
 
     /// Puts a removed fact back at its former position.
@@ -86,18 +77,12 @@ impl State {
         let mut out = Vec::new();
         for (i, set) in self.by_pred.iter().enumerate() {
             for args in set {
-                out.push(Fact {
-                    pred: domain.predicates[i].name,
-                    args: args.clone(),
-                });
+                out.push(Fact { pred: domain.predicates[i].name, args: args.clone() });
             }
         }
         for ((pred, _), set) in &self.other {
             for args in set {
-                out.push(Fact {
-                    pred: *pred,
-                    args: args.clone(),
-                });
+                out.push(Fact { pred: *pred, args: args.clone() });
             }
         }
         out

@@ -36,38 +36,14 @@ impl Printer<'_> {
     /// A condition, in canonical form (conjunctions as lists).
     pub fn cond(&self, c: &Cond) -> String {
         match c {
-            Cond::And(items) => format!(
-                "({})",
-                items
-                    .iter()
-                    .map(|i| self.cond(i))
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            ),
-            Cond::Or(items) => format!(
-                "(or {})",
-                items
-                    .iter()
-                    .map(|i| self.cond(i))
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            ),
+            Cond::And(items) => format!("({})", items.iter().map(|i| self.cond(i)).collect::<Vec<_>>().join(" ")),
+            Cond::Or(items) => format!("(or {})", items.iter().map(|i| self.cond(i)).collect::<Vec<_>>().join(" ")),
             Cond::Not(inner) => format!("(not {})", self.cond(inner)),
             Cond::Forall(a, b) => format!("(forall {} {})", self.cond(a), self.cond(b)),
-            Cond::Atom(a) => self.form(
-                &self.domain.predicates[a.pred.index()].name.to_string(),
-                &a.args,
-            ),
+            Cond::Atom(a) => self.form(&self.domain.predicates[a.pred.index()].name.to_string(), &a.args),
             Cond::Equal(a, b) => format!("(equal {} {})", self.term(a), self.term(b)),
-            Cond::Assign(v, t, _) => format!(
-                "(assign ?{} {})",
-                self.vars.names[v.0 as usize],
-                self.term(t)
-            ),
-            Cond::Test(call) => self.form(
-                &self.domain.hooks[call.hook.index()].name.to_string(),
-                &call.args,
-            ),
+            Cond::Assign(v, t, _) => format!("(assign ?{} {})", self.vars.names[v.0 as usize], self.term(t)),
+            Cond::Test(call) => self.form(&self.domain.hooks[call.hook.index()].name.to_string(), &call.args),
         }
     }
 
@@ -80,22 +56,12 @@ impl Printer<'_> {
     pub fn network(&self, n: &Network) -> String {
         match n {
             Network::Task(t) => self.task(t),
-            Network::Ordered(items) => format!(
-                "({})",
-                items
-                    .iter()
-                    .map(|i| self.network(i))
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            ),
-            Network::Unordered(items) => format!(
-                "(:unordered {})",
-                items
-                    .iter()
-                    .map(|i| self.network(i))
-                    .collect::<Vec<_>>()
-                    .join(" ")
-            ),
+            Network::Ordered(items) => {
+                format!("({})", items.iter().map(|i| self.network(i)).collect::<Vec<_>>().join(" "))
+            }
+            Network::Unordered(items) => {
+                format!("(:unordered {})", items.iter().map(|i| self.network(i)).collect::<Vec<_>>().join(" "))
+            }
         }
     }
 }
@@ -103,10 +69,7 @@ impl Printer<'_> {
 /// A value as `.htn` text.
 pub fn value(v: &Value) -> String {
     match v {
-        Value::List(items) => format!(
-            "(list {})",
-            items.iter().map(value).collect::<Vec<_>>().join(" ")
-        ),
+        Value::List(items) => format!("(list {})", items.iter().map(value).collect::<Vec<_>>().join(" ")),
         other => other.to_string(),
     }
 }

@@ -8,11 +8,7 @@ use crate::ir::{Domain, TaskKind, Term, VarId, Vars};
 
 /// The planner table as text.
 pub fn planner_text(domain: &Domain) -> String {
-    let primitive = domain
-        .tasks
-        .iter()
-        .filter(|t| matches!(t.kind, TaskKind::Primitive(_)))
-        .count();
+    let primitive = domain.tasks.iter().filter(|t| matches!(t.kind, TaskKind::Primitive(_))).count();
     let mut out = format!(
         ";; planner table of `{}`: {} tasks ({} primitive, {} compound), {} methods, {} axioms\n",
         domain.name,
@@ -27,27 +23,16 @@ pub fn planner_text(domain: &Domain) -> String {
         match &task.kind {
             TaskKind::Primitive(op) => {
                 let op = &domain.operators[op.index()];
-                let p = Printer {
-                    domain,
-                    vars: &op.vars,
-                };
+                let p = Printer { domain, vars: &op.vars };
                 out.push_str(&format!("{} operator\n", head(&p, task.name, &op.head)));
                 out.push_str(&format!("  pre    {}\n", p.cond(&op.pre)));
                 out.push_str(&format!(
                     "  delete ({})\n",
-                    op.delete
-                        .iter()
-                        .map(|a| p.cond(&crate::ir::Cond::Atom(a.clone())))
-                        .collect::<Vec<_>>()
-                        .join(" ")
+                    op.delete.iter().map(|a| p.cond(&crate::ir::Cond::Atom(a.clone()))).collect::<Vec<_>>().join(" ")
                 ));
                 out.push_str(&format!(
                     "  add    ({})\n",
-                    op.add
-                        .iter()
-                        .map(|a| p.cond(&crate::ir::Cond::Atom(a.clone())))
-                        .collect::<Vec<_>>()
-                        .join(" ")
+                    op.add.iter().map(|a| p.cond(&crate::ir::Cond::Atom(a.clone()))).collect::<Vec<_>>().join(" ")
                 ));
                 out.push_str(&format!("  cost   {}\n", p.term(&op.cost)));
             }
@@ -60,15 +45,8 @@ pub fn planner_text(domain: &Domain) -> String {
                 ));
                 for (i, &m) in methods.iter().enumerate() {
                     let method = &domain.methods[m.index()];
-                    let p = Printer {
-                        domain,
-                        vars: &method.vars,
-                    };
-                    out.push_str(&format!(
-                        "  method {} {}\n",
-                        i + 1,
-                        head(&p, task.name, &method.head)
-                    ));
+                    let p = Printer { domain, vars: &method.vars };
+                    out.push_str(&format!("  method {} {}\n", i + 1, head(&p, task.name, &method.head)));
                     for (b, branch) in method.branches.iter().enumerate() {
                         out.push_str(&format!("    branch {}\n", domain.branch_label(m, b)));
                         out.push_str(&format!("      pre      {}\n", p.cond(&branch.pre)));
@@ -81,14 +59,8 @@ pub fn planner_text(domain: &Domain) -> String {
     if !domain.axioms.is_empty() {
         out.push_str("\naxioms\n");
         for ax in &domain.axioms {
-            let p = Printer {
-                domain,
-                vars: &ax.vars,
-            };
-            out.push_str(&format!(
-                "  {}\n",
-                head(&p, domain.predicates[ax.pred.index()].name, &ax.head)
-            ));
+            let p = Printer { domain, vars: &ax.vars };
+            out.push_str(&format!("  {}\n", head(&p, domain.predicates[ax.pred.index()].name, &ax.head)));
             for (i, (label, tail)) in ax.branches.iter().enumerate() {
                 let label = label.map_or_else(|| (i + 1).to_string(), |l| l.to_string());
                 out.push_str(&format!("    {label}: {}\n", p.cond(tail)));
@@ -116,46 +88,28 @@ fn var_list(vars: &Vars, ids: &[VarId]) -> String {
     if ids.is_empty() {
         return "-".to_string();
     }
-    ids.iter()
-        .map(|v| format!("?{}", vars.names[v.0 as usize]))
-        .collect::<Vec<_>>()
-        .join(" ")
+    ids.iter().map(|v| format!("?{}", vars.names[v.0 as usize])).collect::<Vec<_>>().join(" ")
 }
 
 /// The CAUSES table as text.
 pub fn causes_text(domain: &Domain, causes: &Causes) -> String {
-    let nullable: Vec<String> = domain
-        .tasks
-        .iter()
-        .enumerate()
-        .filter(|(i, _)| causes.nullable[*i])
-        .map(|(_, t)| t.name.to_string())
-        .collect();
+    let nullable: Vec<String> =
+        domain.tasks.iter().enumerate().filter(|(i, _)| causes.nullable[*i]).map(|(_, t)| t.name.to_string()).collect();
     let mut out = format!(
         ";; CAUSES of `{}`: {} child sequences, {} entries, M = {}\n;; nullable tasks: {}\n",
         domain.name,
         causes.by_children.len(),
         causes.entries.len(),
         causes.max_len,
-        if nullable.is_empty() {
-            "(none)".to_string()
-        } else {
-            nullable.join(" ")
-        }
+        if nullable.is_empty() { "(none)".to_string() } else { nullable.join(" ") }
     );
     for (key, ids) in &causes.by_children {
-        let names: Vec<String> = key
-            .iter()
-            .map(|t| domain.tasks[t.index()].name.to_string())
-            .collect();
+        let names: Vec<String> = key.iter().map(|t| domain.tasks[t.index()].name.to_string()).collect();
         out.push_str(&format!("\n<{}>\n", names.join(" ")));
         for &id in ids {
             let e = &causes.entries[id as usize];
             let method = &domain.methods[e.method.index()];
-            let p = Printer {
-                domain,
-                vars: &method.vars,
-            };
+            let p = Printer { domain, vars: &method.vars };
             let params = &causes.params[e.method.index()][e.branch];
             out.push_str(&format!(
                 "  {} by {}\n",
@@ -164,18 +118,10 @@ pub fn causes_text(domain: &Domain, causes: &Causes) -> String {
             ));
             out.push_str(&format!(
                 "    children  {}\n",
-                e.children
-                    .iter()
-                    .map(|c| p.task(c))
-                    .collect::<Vec<_>>()
-                    .join(" ")
+                e.children.iter().map(|c| p.task(c)).collect::<Vec<_>>().join(" ")
             ));
             if !e.elided.is_empty() {
-                let elided: Vec<String> = e
-                    .elided
-                    .iter()
-                    .map(|(at, t)| format!("{}@{at}", p.task(t)))
-                    .collect();
+                let elided: Vec<String> = e.elided.iter().map(|(at, t)| format!("{}@{at}", p.task(t))).collect();
                 out.push_str(&format!("    empty     {}\n", elided.join(" ")));
             }
             out.push_str(&format!(
@@ -243,15 +189,9 @@ pub fn planner_json(domain: &Domain) -> PlannerJson {
         .map(|task| match &task.kind {
             TaskKind::Primitive(op) => {
                 let op = &domain.operators[op.index()];
-                let p = Printer {
-                    domain,
-                    vars: &op.vars,
-                };
+                let p = Printer { domain, vars: &op.vars };
                 let atoms = |atoms: &[crate::ir::Atom]| {
-                    atoms
-                        .iter()
-                        .map(|a| p.cond(&crate::ir::Cond::Atom(a.clone())))
-                        .collect()
+                    atoms.iter().map(|a| p.cond(&crate::ir::Cond::Atom(a.clone()))).collect()
                 };
                 TaskJson {
                     name: task.name.to_string(),
@@ -275,10 +215,7 @@ pub fn planner_json(domain: &Domain) -> PlannerJson {
                         .iter()
                         .map(|&m| {
                             let method = &domain.methods[m.index()];
-                            let p = Printer {
-                                domain,
-                                vars: &method.vars,
-                            };
+                            let p = Printer { domain, vars: &method.vars };
                             MethodJson {
                                 head: head(&p, task.name, &method.head),
                                 branches: method
@@ -302,21 +239,14 @@ pub fn planner_json(domain: &Domain) -> PlannerJson {
         .axioms
         .iter()
         .map(|ax| {
-            let p = Printer {
-                domain,
-                vars: &ax.vars,
-            };
+            let p = Printer { domain, vars: &ax.vars };
             AxiomJson {
                 head: head(&p, domain.predicates[ax.pred.index()].name, &ax.head),
                 branches: ax.branches.iter().map(|(_, c)| p.cond(c)).collect(),
             }
         })
         .collect();
-    PlannerJson {
-        domain: domain.name.to_string(),
-        tasks,
-        axioms,
-    }
+    PlannerJson { domain: domain.name.to_string(), tasks, axioms }
 }
 
 /// The CAUSES table as JSON.
@@ -348,11 +278,7 @@ struct EntryJson {
 
 /// Builds the JSON form of the CAUSES table.
 pub fn causes_json(domain: &Domain, causes: &Causes) -> CausesJson {
-    let names = |vars: &Vars, ids: &[VarId]| {
-        ids.iter()
-            .map(|v| format!("?{}", vars.names[v.0 as usize]))
-            .collect()
-    };
+    let names = |vars: &Vars, ids: &[VarId]| ids.iter().map(|v| format!("?{}", vars.names[v.0 as usize])).collect();
     CausesJson {
         domain: domain.name.to_string(),
         max_len: causes.max_len,
@@ -367,19 +293,13 @@ pub fn causes_json(domain: &Domain, causes: &Causes) -> CausesJson {
             .by_children
             .iter()
             .map(|(key, ids)| SequenceJson {
-                children: key
-                    .iter()
-                    .map(|t| domain.tasks[t.index()].name.to_string())
-                    .collect(),
+                children: key.iter().map(|t| domain.tasks[t.index()].name.to_string()).collect(),
                 causes: ids
                     .iter()
                     .map(|&id| {
                         let e = &causes.entries[id as usize];
                         let method = &domain.methods[e.method.index()];
-                        let p = Printer {
-                            domain,
-                            vars: &method.vars,
-                        };
+                        let p = Printer { domain, vars: &method.vars };
                         let params = &causes.params[e.method.index()][e.branch];
                         EntryJson {
                             parent: head(&p, domain.tasks[e.parent.index()].name, &method.head),

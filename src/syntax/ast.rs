@@ -25,8 +25,10 @@ pub struct Name {
 pub struct Domain {
     /// The domain's name.
     pub name: Name,
-    /// Its operators, methods and axioms, in declaration order.
+    /// Its operators, methods and axioms that could be read, in declaration order.
     pub items: Vec<Item>,
+    /// How many item forms were written (some may not have been readable).
+    pub written_items: usize,
     /// The whole form.
     pub span: Span,
 }
@@ -35,11 +37,11 @@ pub struct Domain {
 #[derive(Clone, Debug)]
 pub enum Item {
     /// `(:operator …)`.
-    Operator(Operator),
+    Operator(Box<Operator>),
     /// `(:method …)`.
-    Method(Method),
+    Method(Box<Method>),
     /// `(:- …)`.
-    Axiom(Axiom),
+    Axiom(Box<Axiom>),
 }
 
 /// A term: an argument of a task, literal or hook call.

@@ -21,10 +21,7 @@ pub enum SyntaxError {
     },
     /// A `)` with no list to close.
     #[error("unexpected `)`")]
-    #[diagnostic(
-        code(htnc::syntax::stray_close),
-        help("remove it, or add the `(` it was meant to close")
-    )]
+    #[diagnostic(code(htnc::syntax::stray_close), help("remove it, or add the `(` it was meant to close"))]
     StrayClose {
         /// The parenthesis.
         #[label("nothing to close here")]
@@ -56,10 +53,7 @@ pub enum SyntaxError {
     },
     /// A number that does not fit.
     #[error("this number cannot be represented")]
-    #[diagnostic(
-        code(htnc::syntax::bad_number),
-        help("integers must fit in 64 bits and floats must be finite")
-    )]
+    #[diagnostic(code(htnc::syntax::bad_number), help("integers must fit in 64 bits and floats must be finite"))]
     BadNumber {
         /// The number.
         #[label("out of range")]
@@ -67,10 +61,7 @@ pub enum SyntaxError {
     },
     /// Nesting beyond the reader's limit.
     #[error("lists are nested more than {limit} deep")]
-    #[diagnostic(
-        code(htnc::syntax::too_deep),
-        help("no HTN form needs this depth; check for a runaway `(`")
-    )]
+    #[diagnostic(code(htnc::syntax::too_deep), help("no HTN form needs this depth; check for a runaway `(`"))]
     TooDeep {
         /// The first `(` beyond the limit.
         #[label("too deep here")]
@@ -80,10 +71,7 @@ pub enum SyntaxError {
     },
     /// The parser itself gave up (a grammar bug: it is built to accept everything).
     #[error("the parser could not read this file")]
-    #[diagnostic(
-        code(htnc::syntax::unparsable),
-        help("please report this input as a bug")
-    )]
+    #[diagnostic(code(htnc::syntax::unparsable), help("please report this input as a bug"))]
     Unparsable {
         /// Where it stopped.
         #[label("here")]

@@ -8,10 +8,7 @@ use super::sexp::{Sexp, SexpKind};
 pub fn read_file(sexps: &[Sexp], errors: &mut Vec<SyntaxError>) -> File {
     let mut file = File::default();
     for sexp in sexps {
-        let head = sexp
-            .as_list()
-            .and_then(|items| items.first())
-            .and_then(Sexp::as_symbol);
+        let head = sexp.as_list().and_then(|items| items.first()).and_then(Sexp::as_symbol);
         match head {
             Some("defdomain") => {
                 if let Some(d) = read_domain(sexp, errors) {
@@ -23,11 +20,7 @@ pub fn read_file(sexps: &[Sexp], errors: &mut Vec<SyntaxError>) -> File {
                     file.problems.push(p);
                 }
             }
-            _ => errors.push(unexpected(
-                "`(defdomain …)` or `(defproblem …)`",
-                sexp,
-                None,
-            )),
+            _ => errors.push(unexpected("`(defdomain …)` or `(defproblem …)`", sexp, None)),
         }
     }
     file
@@ -53,10 +46,7 @@ fn missing(expected: &str, form: &Sexp, help: &str) -> SyntaxError {
 
 fn name(sexp: &Sexp, what: &str, errors: &mut Vec<SyntaxError>) -> Option<Name> {
     match sexp.as_symbol() {
-        Some(text) => Some(Name {
-            text: text.to_string(),
-            span: sexp.span,
-        }),
+        Some(text) => Some(Name { text: text.to_string(), span: sexp.span }),
         None => {
             errors.push(unexpected(what, sexp, None));
             None
@@ -70,11 +60,7 @@ fn is_nil(sexp: &Sexp) -> bool {
 }
 
 fn list_items(sexp: &Sexp) -> Option<&[Sexp]> {
-    if is_nil(sexp) {
-        Some(&[])
-    } else {
-        sexp.as_list()
-    }
+    if is_nil(sexp) { Some(&[]) } else { sexp.as_list() }
 }
 
 fn read_domain(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Domain> {
@@ -86,48 +72,26 @@ fn read_domain(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Domain> {
     };
     let name = name(name_sexp, "the domain's name (a symbol)", errors)?;
     let Some(body) = items.get(2) else {
-        errors.push(missing(
-            "the list of operators, methods and axioms",
-            form,
-            help,
-        ));
+        errors.push(missing("the list of operators, methods and axioms", form, help));
         return None;
     };
     for extra in &items[3..] {
-        errors.push(unexpected(
-            "the end of the domain",
-            extra,
-            Some("all items go inside the one item list"),
-        ));
+        errors.push(unexpected("the end of the domain", extra, Some("all items go inside the one item list")));
     }
     let Some(body_items) = list_items(body) else {
-        errors.push(unexpected(
-            "the list of operators, methods and axioms",
-            body,
-            Some(help),
-        ));
+        errors.push(unexpected("the list of operators, methods and axioms", body, Some(help)));
         return None;
     };
-    let items = body_items
-        .iter()
-        .filter_map(|item| read_item(item, errors))
-        .collect();
-    Some(Domain {
-        name,
-        items,
-        span: form.span,
-    })
+    let items = body_items.iter().filter_map(|item| read_item(item, errors)).collect();
+    Some(Domain { name, items, written_items: body_items.len(), span: form.span })
 }
 
 fn read_item(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Item> {
-    let head = form
-        .as_list()
-        .and_then(|items| items.first())
-        .and_then(Sexp::as_symbol);
+    let head = form.as_list().and_then(|items| items.first()).and_then(Sexp::as_symbol);
     match head {
-        Some(":operator") => read_operator(form, errors).map(Item::Operator),
-        Some(":method") => read_method(form, errors).map(Item::Method),
-        Some(":-") => read_axiom(form, errors).map(Item::Axiom),
+        Some(":operator") => read_operator(form, errors).map(|o| Item::Operator(Box::new(o))),
+        Some(":method") => read_method(form, errors).map(|m| Item::Method(Box::new(m))),
+        Some(":-") => read_axiom(form, errors).map(|a| Item::Axiom(Box::new(a))),
         Some(other) => {
             let suggestion = crate::suggest::closest(other, [":operator", ":method", ":-"]);
             let help = match suggestion {
@@ -143,11 +107,7 @@ fn read_item(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Item> {
             None
         }
         None => {
-            errors.push(unexpected(
-                "a domain item `(:operator …)`, `(:method …)` or `(:- …)`",
-                form,
-                None,
-            ));
+            errors.push(unexpected("a domain item `(:operator …)`, `(:method …)` or `(:- …)`", form, None));
             None
         }
     }
@@ -157,11 +117,7 @@ fn read_operator(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Operator>
     let items = form.as_list()?;
     let help = "an operator is written `(:operator (!NAME ?PARAM …) PRECONDITION DELETE-LIST ADD-LIST [COST])`";
     if items.len() < 5 {
-        errors.push(missing(
-            "a head, a precondition, a delete list and an add list",
-            form,
-            help,
-        ));
+        errors.push(missing("a head, a precondition, a delete list and an add list", form, help));
         return None;
     }
     for extra in items.iter().skip(6) {
@@ -172,14 +128,7 @@ fn read_operator(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Operator>
     let delete = read_effects(&items[3], errors);
     let add = read_effects(&items[4], errors);
     let cost = items.get(5).and_then(|c| read_term(c, errors));
-    Some(Operator {
-        head: head?,
-        pre: pre?,
-        delete: delete?,
-        add: add?,
-        cost,
-        span: form.span,
-    })
+    Some(Operator { head: head?, pre: pre?, delete: delete?, add: add?, cost, span: form.span })
 }
 
 fn read_effects(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Vec<Atom>> {
@@ -203,19 +152,13 @@ fn read_effects(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Vec<Atom>>
 }
 
 fn read_effect(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Atom> {
-    let head = sexp
-        .as_list()
-        .and_then(|items| items.first())
-        .and_then(Sexp::as_symbol);
+    let head = sexp.as_list().and_then(|items| items.first()).and_then(Sexp::as_symbol);
     if let Some(kw @ ("forall" | "and" | "not" | "or")) = head {
         errors.push(SyntaxError::Unexpected {
             expected: "an atom".to_string(),
             found: format!("a `{kw}` effect"),
             span: sexp.span,
-            help: Some(
-                "effects are plain atoms; conditional (`forall`) effects are not supported yet"
-                    .to_string(),
-            ),
+            help: Some("effects are plain atoms; conditional (`forall`) effects are not supported yet".to_string()),
         });
         return None;
     }
@@ -235,31 +178,17 @@ fn read_method(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Method> {
         &items[2..],
         errors,
         |label, rest, errors| {
-            let [pre, subtasks] = rest else {
-                unreachable!("read_branches hands over two forms")
-            };
-            let span = label
-                .as_ref()
-                .map_or(pre.span, |l| l.span)
-                .to(subtasks.span);
+            let [pre, subtasks] = rest else { unreachable!("read_branches hands over two forms") };
+            let span = label.as_ref().map_or(pre.span, |l| l.span).to(subtasks.span);
             let pre = read_cond(pre, errors);
             let subtasks = read_network(subtasks, errors);
-            Some(Branch {
-                label,
-                pre: pre?,
-                subtasks: subtasks?,
-                span,
-            })
+            Some(Branch { label, pre: pre?, subtasks: subtasks?, span })
         },
         2,
         "a precondition and a subtask list",
         help,
     )?;
-    Some(Method {
-        head: head?,
-        branches,
-        span: form.span,
-    })
+    Some(Method { head: head?, branches, span: form.span })
 }
 
 fn read_axiom(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Axiom> {
@@ -282,11 +211,7 @@ fn read_axiom(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Axiom> {
         "a tail",
         help,
     )?;
-    Some(Axiom {
-        head: head?,
-        branches,
-        span: form.span,
-    })
+    Some(Axiom { head: head?, branches, span: form.span })
 }
 
 /// Splits `[LABEL] FORM… [LABEL] FORM…` into branches of `width` forms each.
@@ -308,10 +233,7 @@ fn read_branches<B>(
     while !rest.is_empty() {
         let label = match &rest[0].kind {
             SexpKind::Symbol(s) if s != "nil" => {
-                let l = Name {
-                    text: s.clone(),
-                    span: rest[0].span,
-                };
+                let l = Name { text: s.clone(), span: rest[0].span };
                 rest = &rest[1..];
                 Some(l)
             }
@@ -348,11 +270,7 @@ pub(crate) fn read_atom(sexp: &Sexp, what: &str, errors: &mut Vec<SyntaxError>) 
     };
     let name = name(first, what, errors)?;
     let args = read_terms(&items[1..], errors)?;
-    Some(Atom {
-        name,
-        args,
-        span: sexp.span,
-    })
+    Some(Atom { name, args, span: sexp.span })
 }
 
 fn read_terms(sexps: &[Sexp], errors: &mut Vec<SyntaxError>) -> Option<Vec<Term>> {
@@ -369,14 +287,8 @@ fn read_terms(sexps: &[Sexp], errors: &mut Vec<SyntaxError>) -> Option<Vec<Term>
 
 fn read_term(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Term> {
     Some(match &sexp.kind {
-        SexpKind::Variable(v) => Term::Var(Name {
-            text: v.clone(),
-            span: sexp.span,
-        }),
-        SexpKind::Symbol(s) | SexpKind::String(s) => Term::Symbol(Name {
-            text: s.clone(),
-            span: sexp.span,
-        }),
+        SexpKind::Variable(v) => Term::Var(Name { text: v.clone(), span: sexp.span }),
+        SexpKind::Symbol(s) | SexpKind::String(s) => Term::Symbol(Name { text: s.clone(), span: sexp.span }),
         SexpKind::Int(i) => Term::Int(*i, sexp.span),
         SexpKind::Float(f) => Term::Float(*f, sexp.span),
         SexpKind::List(_) => Term::Call(read_call(sexp, errors)?),
@@ -397,11 +309,7 @@ fn read_call(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Call> {
     };
     let hook = name(first, "the name of a hook", errors)?;
     let args = read_terms(&items[1..], errors)?;
-    Some(Call {
-        hook,
-        args,
-        span: sexp.span,
-    })
+    Some(Call { hook, args, span: sexp.span })
 }
 
 /// Reads a precondition or axiom tail, with SHOP's shorthands.
@@ -453,21 +361,13 @@ fn read_literal(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Cond> {
     };
     match head.as_symbol() {
         Some("and") => {
-            let conds: Option<Vec<Cond>> = args
-                .iter()
-                .map(|a| read_literal(a, errors))
-                .collect::<Vec<_>>()
-                .into_iter()
-                .collect();
+            let conds: Option<Vec<Cond>> =
+                args.iter().map(|a| read_literal(a, errors)).collect::<Vec<_>>().into_iter().collect();
             Some(Cond::And(conds?, span))
         }
         Some("or") => {
-            let conds: Option<Vec<Cond>> = args
-                .iter()
-                .map(|a| read_literal(a, errors))
-                .collect::<Vec<_>>()
-                .into_iter()
-                .collect();
+            let conds: Option<Vec<Cond>> =
+                args.iter().map(|a| read_literal(a, errors)).collect::<Vec<_>>().into_iter().collect();
             Some(Cond::Or(conds?, span))
         }
         Some("not") => {
@@ -506,10 +406,7 @@ fn read_literal(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Cond> {
                 return None;
             }
             let var = match &args[0].kind {
-                SexpKind::Variable(v) => Name {
-                    text: v.clone(),
-                    span: args[0].span,
-                },
+                SexpKind::Variable(v) => Name { text: v.clone(), span: args[0].span },
                 _ => {
                     errors.push(unexpected("a variable to assign to", &args[0], None));
                     return None;
@@ -523,10 +420,7 @@ fn read_literal(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Cond> {
                 expected: "a literal".to_string(),
                 found: format!("`{kw}`"),
                 span: head.span,
-                help: Some(
-                    "SHOP's `:first` and `:sort-by` precondition forms are not supported"
-                        .to_string(),
-                ),
+                help: Some("SHOP's `:first` and `:sort-by` precondition forms are not supported".to_string()),
             });
             None
         }
@@ -542,10 +436,7 @@ fn read_var_list(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Vec<Name>
     let mut out = Vec::new();
     for item in items {
         match &item.kind {
-            SexpKind::Variable(v) => out.push(Name {
-                text: v.clone(),
-                span: item.span,
-            }),
+            SexpKind::Variable(v) => out.push(Name { text: v.clone(), span: item.span }),
             _ => {
                 errors.push(unexpected("a variable", item, None));
                 return None;
@@ -558,11 +449,7 @@ fn read_var_list(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Vec<Name>
 /// Reads a task network: a list of tasks, a single task, or `(:ordered …)` / `(:unordered …)`.
 pub(crate) fn read_network(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Network> {
     let Some(items) = list_items(sexp) else {
-        errors.push(unexpected(
-            "a list of subtasks",
-            sexp,
-            Some("write `()` for no subtasks"),
-        ));
+        errors.push(unexpected("a list of subtasks", sexp, Some("write `()` for no subtasks")));
         return None;
     };
     let members = |items: &[Sexp], errors: &mut Vec<SyntaxError>| -> Option<Vec<Network>> {
@@ -578,11 +465,7 @@ pub(crate) fn read_network(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option
 }
 
 fn read_member(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Network> {
-    match sexp
-        .as_list()
-        .and_then(|items| items.first())
-        .and_then(Sexp::as_symbol)
-    {
+    match sexp.as_list().and_then(|items| items.first()).and_then(Sexp::as_symbol) {
         Some(":ordered" | ":unordered") => read_network(sexp, errors),
         Some(_) => read_atom(sexp, "a task `(NAME ARG …)`", errors).map(Network::Task),
         None => {
@@ -596,11 +479,7 @@ fn read_problem(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Problem> {
     let items = form.as_list()?;
     let help = "a problem is written `(defproblem NAME DOMAIN (FACT …) (TASK …))`";
     if items.len() < 5 {
-        errors.push(missing(
-            "a name, a domain, the initial facts and the tasks",
-            form,
-            help,
-        ));
+        errors.push(missing("a name, a domain, the initial facts and the tasks", form, help));
         return None;
     }
     for extra in &items[5..] {
@@ -621,11 +500,5 @@ fn read_problem(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Problem> {
         }
     };
     let tasks = read_network(&items[4], errors);
-    Some(Problem {
-        name: problem_name?,
-        domain: domain?,
-        facts: facts?,
-        tasks: tasks?,
-        span: form.span,
-    })
+    Some(Problem { name: problem_name?, domain: domain?, facts: facts?, tasks: tasks?, span: form.span })
 }

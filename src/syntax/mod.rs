@@ -27,11 +27,7 @@ pub fn parse(source: &Source) -> Parsed {
     let mut errors = Vec::new();
     let sexps = sexp::parse_sexps(&source.text, &mut errors);
     let file = forms::read_file(&sexps, &mut errors);
-    errors.sort_by_key(|e| {
-        miette::Diagnostic::labels(e)
-            .and_then(|mut l| l.next())
-            .map(|l| l.offset())
-    });
+    errors.sort_by_key(|e| miette::Diagnostic::labels(e).and_then(|mut l| l.next()).map(|l| l.offset()));
     Parsed { file, errors }
 }
 

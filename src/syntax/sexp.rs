@@ -79,10 +79,7 @@ pub fn canonical(text: &str) -> String {
 /// Parses a whole text into its top-level s-expressions, collecting every syntax error.
 pub fn parse_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
     if let Some(span) = too_deep(text) {
-        errors.push(SyntaxError::TooDeep {
-            span,
-            limit: MAX_NESTING,
-        });
+        errors.push(SyntaxError::TooDeep { span, limit: MAX_NESTING });
         return Vec::new();
     }
     let pairs = match HtnParser::parse(Rule::file, text) {
@@ -93,9 +90,7 @@ pub fn parse_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
                 pest::error::InputLocation::Pos(p) => (p, p),
                 pest::error::InputLocation::Span((s, e)) => (s, e),
             };
-            errors.push(SyntaxError::Unparsable {
-                span: Span::new(start, end),
-            });
+            errors.push(SyntaxError::Unparsable { span: Span::new(start, end) });
             return Vec::new();
         }
     };
