@@ -4,6 +4,7 @@ pub mod builtins;
 pub mod causes;
 pub mod check;
 pub mod diagnostics;
+pub mod explain;
 pub mod hooks;
 pub mod ir;
 pub mod logic;

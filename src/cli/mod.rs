@@ -3,6 +3,7 @@
 mod check;
 mod common;
 mod compile;
+mod explain;
 mod hooks;
 
 use std::process::ExitCode;
@@ -23,6 +24,8 @@ enum Command {
     Check(check::Check),
     /// Compile a domain and dump its planner or CAUSES table.
     Compile(compile::Compile),
+    /// Explain observed actions: top-level covers pruned by parsimony.
+    Explain(explain::Explain),
     /// List the built-in hooks.
     Hooks(hooks::HooksCmd),
 }
@@ -49,6 +52,7 @@ impl Cli {
         match self.command {
             Command::Check(c) => c.run(),
             Command::Compile(c) => c.run(),
+            Command::Explain(c) => c.run(),
             Command::Hooks(c) => c.run(),
         }
     }

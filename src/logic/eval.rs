@@ -64,6 +64,27 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// Unifies a term of the frame at `a_base` with a term of the frame at `b_base`.
+    pub fn unify(&self, env: &mut Env, a: &Term, a_base: usize, b: &Term, b_base: usize) -> Result<bool, EvalError> {
+        let ra = self.resolve(env, a, a_base)?;
+        let rb = self.resolve(env, b, b_base)?;
+        Ok(unify_resolved(env, &ra, &rb))
+    }
+
+    /// Unifies a term with a value.
+    pub fn unify_with(&self, env: &mut Env, t: &Term, base: usize, v: &Value) -> Result<bool, EvalError> {
+        let r = self.resolve(env, t, base)?;
+        Ok(unify_resolved(env, &r, &Resolved::Val(v.clone())))
+    }
+
+    /// The value of a term if it is bound, `None` if it is an unbound variable.
+    pub fn try_value(&self, env: &Env, term: &Term, base: usize) -> Result<Option<Value>, EvalError> {
+        Ok(match self.resolve(env, term, base)? {
+            Resolved::Val(v) => Some(v),
+            Resolved::Var(_) => None,
+        })
+    }
+
     /// Evaluates a term to a value; every variable in it must be bound.
     pub fn value(&self, env: &Env, term: &Term, base: usize) -> Result<Value, EvalError> {
         match self.resolve(env, term, base)? {
@@ -158,13 +179,7 @@ impl<'a> Evaluator<'a> {
                     (Err(e), _) | (_, Err(e)) => return ControlFlow::Break(Stop::Error(e)),
                 };
                 let mark = env.mark();
-                let ok = match (&ra, &rb) {
-                    (Resolved::Val(x), Resolved::Val(y)) => x == y,
-                    (Resolved::Var(c), Resolved::Val(v)) | (Resolved::Val(v), Resolved::Var(c)) => {
-                        env.unify_value(*c, v)
-                    }
-                    (Resolved::Var(c), Resolved::Var(d)) => env.unify_cells(*c, *d),
-                };
+                let ok = unify_resolved(env, &ra, &rb);
                 let flow = if ok { k(env) } else { ControlFlow::Continue(()) };
                 env.undo(mark);
                 flow
@@ -282,12 +297,7 @@ impl<'a> Evaluator<'a> {
                     return ControlFlow::Break(Stop::Error(e));
                 }
             };
-            unified = match (head, a) {
-                (Resolved::Val(x), Resolved::Val(y)) => x == *y,
-                (Resolved::Var(c), Resolved::Val(v)) => env.unify_value(c, v),
-                (Resolved::Val(v), &Resolved::Var(c)) => env.unify_value(c, &v),
-                (Resolved::Var(c), &Resolved::Var(d)) => env.unify_cells(c, d),
-            };
+            unified = unify_resolved(env, &head, a);
             if !unified {
                 break;
             }
@@ -309,6 +319,14 @@ impl<'a> Evaluator<'a> {
         env.undo(mark);
         env.pop_frame(frame);
         flow
+    }
+}
+
+fn unify_resolved(env: &mut Env, a: &Resolved, b: &Resolved) -> bool {
+    match (a, b) {
+        (Resolved::Val(x), Resolved::Val(y)) => x == y,
+        (Resolved::Var(c), Resolved::Val(v)) | (Resolved::Val(v), Resolved::Var(c)) => env.unify_value(*c, v),
+        (Resolved::Var(c), Resolved::Var(d)) => env.unify_cells(*c, *d),
     }
 }
 

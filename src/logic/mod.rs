@@ -2,10 +2,12 @@
 
 mod env;
 mod eval;
+mod operator;
 mod state;
 
 pub use env::{Env, Mark};
 pub use eval::{Evaluator, Flow, MAX_AXIOM_DEPTH, Stop};
+pub use operator::{Effects, Undo, effects, failing_conjunct};
 pub use state::State;
 
 use miette::Diagnostic;

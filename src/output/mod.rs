@@ -1,4 +1,5 @@
 //! The output stage: text, JSON and DOT renderings of compiled tables and results.
 
+pub mod explanation;
 pub mod sexpr;
 pub mod tables;

@@ -1,0 +1,113 @@
+//! `htnc explain DOMAIN OBSERVATIONS`.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::time::Duration;
+
+use htnc::diagnostics::render;
+use htnc::explain::{self, Options, Parsimony};
+use htnc::output::explanation::View;
+
+use super::CliError;
+use super::common::{self, Format};
+
+/// Parsimony criteria as written on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Criterion {
+    /// Every top-level cover.
+    TopLevel,
+    /// Fewest roots (default).
+    MinCardinality,
+    /// No other top-level cover is a subsequence of it.
+    Irredundancy,
+    /// Deepest covering tree.
+    MaxDepth,
+    /// Largest shortest causal chain.
+    MinimaxDepth,
+    /// Fewest nodes in the covering forest.
+    MinForestSize,
+    /// Most nodes in the covering forest.
+    MaxForestSize,
+    /// Fewest distinct parameters.
+    MinParameters,
+}
+
+impl From<Criterion> for Parsimony {
+    fn from(c: Criterion) -> Parsimony {
+        match c {
+            Criterion::TopLevel => Parsimony::TopLevel,
+            Criterion::MinCardinality => Parsimony::MinCardinality,
+            Criterion::Irredundancy => Parsimony::Irredundancy,
+            Criterion::MaxDepth => Parsimony::MaxDepth,
+            Criterion::MinimaxDepth => Parsimony::MinimaxDepth,
+            Criterion::MinForestSize => Parsimony::MinForestSize,
+            Criterion::MaxForestSize => Parsimony::MaxForestSize,
+            Criterion::MinParameters => Parsimony::MinParameters,
+        }
+    }
+}
+
+/// Explain an observed action sequence: its top-level covers, pruned by parsimony.
+#[derive(clap::Args)]
+pub struct Explain {
+    /// The domain file.
+    domain: PathBuf,
+    /// Observations: JSON (`init` + `actions`, or `steps`) or `(observations …)`.
+    observations: PathBuf,
+    /// Which covers to select.
+    #[arg(long, value_enum, default_value = "min-cardinality")]
+    parsimony: Criterion,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: Format,
+    /// List at most this many covers.
+    #[arg(long, default_value_t = 1000)]
+    max_covers: usize,
+    /// Stop after this many seconds and report what was found.
+    #[arg(long)]
+    timeout: Option<f64>,
+}
+
+impl Explain {
+    pub fn run(self) -> Result<ExitCode, CliError> {
+        let timeout = match self.timeout {
+            Some(t) if t.is_finite() && t > 0.0 => Some(Duration::from_secs_f64(t)),
+            Some(t) => return Err(CliError::Usage(format!("--timeout must be a positive number of seconds, not {t}"))),
+            None => None,
+        };
+        let loaded = common::load(std::slice::from_ref(&self.domain))?;
+        if common::report(&loaded) {
+            return Ok(ExitCode::from(1));
+        }
+        let Some(d) = loaded.domains.first() else {
+            return Err(CliError::Usage(format!("{} holds no domain", self.domain.display())));
+        };
+        let source = common::read(&self.observations)?;
+        let obs = match explain::observations::read(&source, &d.domain) {
+            Ok(obs) => obs,
+            Err(errors) => {
+                for e in &errors {
+                    eprint!("{}", render(e, &source, common::style()));
+                }
+                return Ok(ExitCode::from(1));
+            }
+        };
+        let options =
+            Options { parsimony: self.parsimony.into(), max_covers: self.max_covers, timeout, ..Options::default() };
+        let explanation = match explain::explain(&d.domain, &d.causes, &obs, &options) {
+            Ok(e) => e,
+            Err(e) => {
+                eprint!("{}", render(&e, &loaded.sources[d.source], common::style()));
+                return Ok(ExitCode::from(1));
+            }
+        };
+        let view = View { domain: &d.domain, causes: &d.causes, obs: &obs, explanation: &explanation };
+        let out = match self.format {
+            Format::Text => view.text(),
+            Format::Json => common::json(&view.json()),
+            Format::Dot => view.dot(),
+        };
+        print!("{out}");
+        Ok(ExitCode::SUCCESS)
+    }
+}

@@ -1,0 +1,297 @@
+//! Phase 2, TLCOVERS: top-level covers as paths through a graph of search states.
+//!
+//! A state is a position in the observations and the last ≤ M-1 roots placed before it:
+//! exactly what decides whether the next root makes a window of ≤ M roots that has a cause.
+//! Memoising states turns copct's generator into a dynamic program: the number of top-level
+//! covers, and for each parsimony objective its optimum and the number of covers attaining
+//! it, come out of one pass over the states, however many covers there are. Enumerating
+//! covers is then a walk that never enters a dead end.
+
+use std::time::Instant;
+
+use rustc_hash::FxHashMap;
+
+use super::table::{Cx, Interrupted, Node, NodeId, Table, parents};
+use crate::logic::Env;
+
+/// Objectives that decompose over the roots of a cover.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Objective {
+    /// Fewest roots.
+    Cardinality,
+    /// Fewest nodes in the covering forest.
+    ForestSizeMin,
+    /// Most nodes in the covering forest.
+    ForestSizeMax,
+    /// Deepest causal chain.
+    DepthMax,
+    /// Largest shortest causal chain.
+    MinimaxDepth,
+}
+
+const OBJECTIVES: [Objective; 5] = [
+    Objective::Cardinality,
+    Objective::ForestSizeMin,
+    Objective::ForestSizeMax,
+    Objective::DepthMax,
+    Objective::MinimaxDepth,
+];
+
+impl Objective {
+    fn index(self) -> usize {
+        self as usize
+    }
+
+    fn root_value(self, node: &Node) -> i64 {
+        match self {
+            Objective::Cardinality => 1,
+            Objective::ForestSizeMin => node.stats.size_min,
+            Objective::ForestSizeMax => node.stats.size_max,
+            Objective::DepthMax => node.stats.depth_max,
+            Objective::MinimaxDepth => node.stats.depth_min,
+        }
+    }
+
+    fn identity(self) -> i64 {
+        match self {
+            Objective::Cardinality | Objective::ForestSizeMin | Objective::ForestSizeMax => 0,
+            Objective::DepthMax => i64::MIN,
+            Objective::MinimaxDepth => i64::MAX,
+        }
+    }
+
+    fn combine(self, a: i64, b: i64) -> i64 {
+        match self {
+            Objective::Cardinality | Objective::ForestSizeMin | Objective::ForestSizeMax => a.saturating_add(b),
+            Objective::DepthMax => a.max(b),
+            Objective::MinimaxDepth => a.min(b),
+        }
+    }
+
+    fn better(self, a: i64, b: i64) -> bool {
+        match self {
+            Objective::Cardinality | Objective::ForestSizeMin => a < b,
+            Objective::ForestSizeMax | Objective::DepthMax | Objective::MinimaxDepth => a > b,
+        }
+    }
+}
+
+/// One search state.
+#[derive(Clone, Debug)]
+pub struct State {
+    /// Observations before this position are covered.
+    pub pos: u32,
+    /// Roots that may still form a window with the next ones.
+    window: Box<[NodeId]>,
+    /// Admissible next roots and the states they lead to (only ones that reach the end).
+    pub next: Vec<(NodeId, u32)>,
+    /// Number of top-level completions from here.
+    pub count: u128,
+    best: [i64; 5],
+    best_count: [u128; 5],
+}
+
+/// The state graph.
+#[derive(Clone, Debug, Default)]
+pub struct Graph {
+    /// States; 0 is the start.
+    pub states: Vec<State>,
+    index: FxHashMap<(u32, Box<[NodeId]>), u32>,
+    n: u32,
+}
+
+impl Graph {
+    /// Number of top-level covers.
+    pub fn count(&self) -> u128 {
+        self.states.first().map_or(0, |s| s.count)
+    }
+
+    /// The optimum of an objective over top-level covers and how many covers attain it.
+    pub fn optimum(&self, o: Objective) -> Option<(i64, u128)> {
+        let s = self.states.first()?;
+        (s.count > 0).then(|| (s.best[o.index()], s.best_count[o.index()]))
+    }
+
+    /// Covers in order, lazily: all top-level ones, or those optimal for an objective.
+    pub fn covers<'g>(&'g self, table: &'g Table, objective: Option<Objective>) -> CoverIter<'g> {
+        let stack = if self.count() > 0 { vec![(0, 0)] } else { Vec::new() };
+        CoverIter { graph: self, table, objective, stack, path: Vec::new() }
+    }
+}
+
+/// A lazy iterator over covers (each a list of root nodes).
+pub struct CoverIter<'g> {
+    graph: &'g Graph,
+    table: &'g Table,
+    objective: Option<Objective>,
+    stack: Vec<(u32, usize)>,
+    path: Vec<NodeId>,
+}
+
+impl Iterator for CoverIter<'_> {
+    type Item = Vec<NodeId>;
+
+    fn next(&mut self) -> Option<Vec<NodeId>> {
+        loop {
+            let &mut (s, ref mut i) = self.stack.last_mut()?;
+            let state = &self.graph.states[s as usize];
+            if state.pos == self.graph.n {
+                let cover = self.path.clone();
+                self.stack.pop();
+                self.path.pop();
+                return Some(cover);
+            }
+            let Some(&(root, t)) = state.next.get(*i) else {
+                self.stack.pop();
+                self.path.pop();
+                continue;
+            };
+            *i += 1;
+            let admissible = match self.objective {
+                None => true,
+                Some(o) => {
+                    let k = o.index();
+                    let via = o.combine(o.root_value(self.table.node(root)), self.graph.states[t as usize].best[k]);
+                    via == state.best[k]
+                }
+            };
+            if admissible {
+                self.path.push(root);
+                self.stack.push((t, 0));
+            }
+        }
+    }
+}
+
+/// Builds the state graph from the complete table.
+pub fn build(cx: &Cx<'_>, table: &Table, deadline: Option<Instant>) -> Result<Graph, Interrupted> {
+    let mut solver = Solver {
+        cx,
+        table,
+        deadline,
+        graph: Graph { n: cx.obs.len() as u32, ..Graph::default() },
+        caused: FxHashMap::default(),
+        env: Env::new(),
+        ticks: 0,
+    };
+    solver.solve(0, &[])?;
+    Ok(solver.graph)
+}
+
+struct Solver<'a, 'c> {
+    cx: &'a Cx<'c>,
+    table: &'a Table,
+    deadline: Option<Instant>,
+    graph: Graph,
+    /// Whether a sequence of contiguous roots has a cause.
+    caused: FxHashMap<Box<[NodeId]>, bool>,
+    env: Env,
+    ticks: u32,
+}
+
+impl Solver<'_, '_> {
+    fn solve(&mut self, pos: u32, window: &[NodeId]) -> Result<u32, Interrupted> {
+        let key = (pos, Box::<[NodeId]>::from(window));
+        if let Some(&id) = self.graph.index.get(&key) {
+            return Ok(id);
+        }
+        self.ticks += 1;
+        if self.ticks % 256 == 0 && self.deadline.is_some_and(|d| Instant::now() > d) {
+            return Err(Interrupted::TimedOut);
+        }
+        let id = self.graph.states.len() as u32;
+        let terminal = pos == self.graph.n;
+        self.graph.states.push(State {
+            pos,
+            window: key.1.clone(),
+            next: Vec::new(),
+            count: u128::from(terminal),
+            best: OBJECTIVES.map(|o| if terminal { o.identity() } else { 0 }),
+            best_count: [u128::from(terminal); 5],
+        });
+        self.graph.index.insert(key, id);
+        if terminal {
+            return Ok(id);
+        }
+        let keep = self.cx.causes.max_len.saturating_sub(1);
+        let mut next = Vec::new();
+        let mut count = 0u128;
+        let mut best = [0i64; 5];
+        let mut best_count = [0u128; 5];
+        for i in 0..self.table.by_start[pos as usize].len() {
+            let root = self.table.by_start[pos as usize][i];
+            if self.mid_level(window, root)? {
+                continue;
+            }
+            let mut w: Vec<NodeId> = window.iter().copied().chain([root]).collect();
+            if w.len() > keep {
+                w.drain(..w.len() - keep);
+            }
+            let end = self.table.node(root).end;
+            let t = self.solve(end, &w)?;
+            let sub = &self.graph.states[t as usize];
+            if sub.count == 0 {
+                continue;
+            }
+            for o in OBJECTIVES {
+                let k = o.index();
+                let v = o.combine(o.root_value(self.table.node(root)), sub.best[k]);
+                if count == 0 || o.better(v, best[k]) {
+                    best[k] = v;
+                    best_count[k] = sub.best_count[k];
+                } else if v == best[k] {
+                    best_count[k] = best_count[k].saturating_add(sub.best_count[k]);
+                }
+            }
+            count = count.saturating_add(sub.count);
+            next.push((root, t));
+        }
+        let state = &mut self.graph.states[id as usize];
+        state.next = next;
+        state.count = count;
+        state.best = best;
+        state.best_count = best_count;
+        Ok(id)
+    }
+
+    /// Whether appending `root` makes some window of ≤ M roots ending at it have a cause.
+    fn mid_level(&mut self, window: &[NodeId], root: NodeId) -> Result<bool, Interrupted> {
+        let m = self.cx.causes.max_len;
+        for len in 1..=m.min(window.len() + 1) {
+            let seq: Box<[NodeId]> = window[window.len() + 1 - len..].iter().copied().chain([root]).collect();
+            if let Some(&c) = self.caused.get(&seq) {
+                if c {
+                    return Ok(true);
+                }
+                continue;
+            }
+            let c = self.has_cause(&seq)?;
+            self.caused.insert(seq, c);
+            if c {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+
+    fn has_cause(&mut self, seq: &[NodeId]) -> Result<bool, Interrupted> {
+        let names: Vec<_> = seq.iter().map(|&n| self.table.node(n).intention.task).collect();
+        let j = self.table.node(seq[0]).start as usize;
+        let k = self.table.node(seq[seq.len() - 1]).end as usize;
+        let mut out = Vec::new();
+        for &entry in self.cx.causes.lookup(&names) {
+            parents(self.cx, self.table, &mut self.env, entry, seq, j, k, &mut out).map_err(Interrupted::Eval)?;
+            if !out.is_empty() {
+                return Ok(true);
+            }
+        }
+        Ok(false)
+    }
+}
+
+impl State {
+    /// The roots this state remembers (for inspection and tests).
+    pub fn window(&self) -> &[NodeId] {
+        &self.window
+    }
+}

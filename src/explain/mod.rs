@@ -1,0 +1,269 @@
+//! EXPLAIN (Katz et al., IEEE TCDS 2017): every top-level cover of an observed action sequence,
+//! pruned by a parsimony criterion.
+//!
+//! Phase 1 (`table`) finds every singleton sub-cover of every span; phase 2 (`covers`) turns
+//! the table into a graph whose paths are the top-level covers, counted without enumerating.
+
+pub mod covers;
+pub mod observations;
+pub mod table;
+pub mod tree;
+
+use std::time::{Duration, Instant};
+
+use miette::Diagnostic;
+use thiserror::Error;
+
+pub use covers::{CoverIter, Graph, Objective};
+pub use observations::{ObservationError, Observations};
+pub use table::{Intention, Node, NodeId, Table};
+pub use tree::{Tree, tree};
+
+use crate::causes::Causes;
+use crate::ir::Domain;
+use crate::logic::EvalError;
+
+/// The parsimony criteria of the paper (copct's names in brackets).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Parsimony {
+    /// Every top-level cover.
+    TopLevel,
+    /// Fewest roots (the paper's default).
+    MinCardinality,
+    /// No other top-level cover is a subsequence of it.
+    Irredundancy,
+    /// Deepest covering tree.
+    MaxDepth,
+    /// Largest shortest causal chain among the roots.
+    MinimaxDepth,
+    /// Fewest nodes in the covering forest.
+    MinForestSize,
+    /// Most nodes in the covering forest.
+    MaxForestSize,
+    /// Fewest distinct parameters among the roots' arguments.
+    MinParameters,
+}
+
+impl Parsimony {
+    /// The objective, for criteria the state graph optimises directly.
+    pub fn objective(self) -> Option<Objective> {
+        match self {
+            Parsimony::MinCardinality => Some(Objective::Cardinality),
+            Parsimony::MaxDepth => Some(Objective::DepthMax),
+            Parsimony::MinimaxDepth => Some(Objective::MinimaxDepth),
+            Parsimony::MinForestSize => Some(Objective::ForestSizeMin),
+            Parsimony::MaxForestSize => Some(Objective::ForestSizeMax),
+            Parsimony::TopLevel | Parsimony::Irredundancy | Parsimony::MinParameters => None,
+        }
+    }
+}
+
+/// How an explanation ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// Everything was computed; counts are exact and every selected cover is listed.
+    Complete,
+    /// The time limit passed; what was found is returned.
+    TimedOut,
+    /// More covers were selected than `max_covers`; the first ones are listed.
+    CoverLimit,
+}
+
+/// Options of one explanation.
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    /// Which covers to select.
+    pub parsimony: Parsimony,
+    /// At most this many covers are listed (and enumerated, for criteria that need it).
+    pub max_covers: usize,
+    /// Give up after this long.
+    pub timeout: Option<Duration>,
+    /// Refuse tables with more nodes than this (instead of exhausting memory).
+    pub max_nodes: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options { parsimony: Parsimony::MinCardinality, max_covers: 1000, timeout: None, max_nodes: 20_000_000 }
+    }
+}
+
+/// Exact counts (when the status allows).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Counts {
+    /// Distinct top-level covers.
+    pub top_level: Option<u128>,
+    /// Distinct minimum-cardinality covers.
+    pub min_cardinality: Option<u128>,
+    /// The minimum cardinality itself.
+    pub cardinality: Option<i64>,
+    /// Covers the chosen criterion selects.
+    pub selected: Option<u128>,
+}
+
+/// The result of EXPLAIN.
+#[derive(Clone, Debug)]
+pub struct Explanation {
+    /// How it ended.
+    pub status: Status,
+    /// N.
+    pub observations: usize,
+    /// The criterion used.
+    pub parsimony: Parsimony,
+    /// The g table (partial when phase 1 timed out).
+    pub table: Table,
+    /// The state graph of top-level covers (absent when phase 1 or 2 timed out).
+    pub graph: Option<Graph>,
+    /// Counts.
+    pub counts: Counts,
+    /// The selected covers (at most `max_covers`), each its list of roots.
+    pub covers: Vec<Vec<NodeId>>,
+    /// Wall time spent.
+    pub elapsed: Duration,
+}
+
+impl Explanation {
+    /// A lazy iterator over all top-level covers, or those optimal for an objective.
+    pub fn iter(&self, objective: Option<Objective>) -> Option<CoverIter<'_>> {
+        self.graph.as_ref().map(|g| g.covers(&self.table, objective))
+    }
+}
+
+/// Why EXPLAIN could not run to an answer.
+#[derive(Clone, Debug, Error, Diagnostic, PartialEq)]
+pub enum ExplainError {
+    /// A precondition could not be evaluated.
+    #[error(transparent)]
+    #[diagnostic(transparent)]
+    Eval(#[from] EvalError),
+    /// The table outgrew its node limit.
+    #[error("the table of singleton sub-covers exceeds {limit} nodes")]
+    #[diagnostic(
+        code(htnc::explain::too_large),
+        help("explain a shorter observation sequence, or raise the limit if memory allows")
+    )]
+    TooLarge {
+        /// The limit.
+        limit: usize,
+    },
+}
+
+/// Explains observations with a domain's CAUSES table.
+pub fn explain(
+    domain: &Domain,
+    causes: &Causes,
+    obs: &Observations,
+    options: &Options,
+) -> Result<Explanation, ExplainError> {
+    let started = Instant::now();
+    let deadline = options.timeout.map(|t| started + t);
+    let cx = table::Cx { domain, causes, obs };
+    let mut explanation = Explanation {
+        status: Status::Complete,
+        observations: obs.len(),
+        parsimony: options.parsimony,
+        table: Table::default(),
+        graph: None,
+        counts: Counts::default(),
+        covers: Vec::new(),
+        elapsed: Duration::ZERO,
+    };
+    let interrupted = |e: &mut Explanation, why: table::Interrupted| -> Result<(), ExplainError> {
+        match why {
+            table::Interrupted::TimedOut => {
+                e.status = Status::TimedOut;
+                Ok(())
+            }
+            table::Interrupted::TooLarge => Err(ExplainError::TooLarge { limit: options.max_nodes }),
+            table::Interrupted::Eval(err) => Err(err.into()),
+        }
+    };
+    let (table, why) = table::build(&cx, table::Budget { deadline, max_nodes: options.max_nodes });
+    explanation.table = table;
+    if let Some(why) = why {
+        interrupted(&mut explanation, why)?;
+        explanation.elapsed = started.elapsed();
+        return Ok(explanation);
+    }
+    match covers::build(&cx, &explanation.table, deadline) {
+        Ok(g) => explanation.graph = Some(g),
+        Err(why) => {
+            interrupted(&mut explanation, why)?;
+            explanation.elapsed = started.elapsed();
+            return Ok(explanation);
+        }
+    }
+    let graph = explanation.graph.as_ref().expect("just built");
+    let top_level = graph.count();
+    let min_card = graph.optimum(Objective::Cardinality);
+    explanation.counts = Counts {
+        top_level: Some(top_level),
+        min_cardinality: Some(min_card.map_or(0, |(_, c)| c)),
+        cardinality: min_card.map(|(v, _)| v),
+        selected: None,
+    };
+    let table = &explanation.table;
+    let limit = options.max_covers;
+    let (selected, count, truncated) = match options.parsimony {
+        Parsimony::TopLevel => {
+            (graph.covers(table, None).take(limit).collect(), Some(top_level), top_level > limit as u128)
+        }
+        p if p.objective().is_some() => {
+            let o = p.objective().expect("checked");
+            let n = graph.optimum(o).map_or(0, |(_, c)| c);
+            (graph.covers(table, Some(o)).take(limit).collect(), Some(n), n > limit as u128)
+        }
+        p => {
+            let all: Vec<Vec<NodeId>> = graph.covers(table, None).take(limit).collect();
+            let truncated = top_level > limit as u128;
+            let chosen =
+                if p == Parsimony::Irredundancy { irredundant(table, &all) } else { min_parameters(table, &all) };
+            let n = chosen.len() as u128;
+            (chosen, (!truncated).then_some(n), truncated)
+        }
+    };
+    explanation.covers = selected;
+    explanation.counts.selected = count;
+    if truncated {
+        explanation.status = Status::CoverLimit;
+    }
+    explanation.elapsed = started.elapsed();
+    Ok(explanation)
+}
+
+/// Covers no other cover of which is a subsequence (roots compared by intention and start,
+/// as copct compares its state-carrying tasks).
+fn irredundant(table: &Table, covers: &[Vec<NodeId>]) -> Vec<Vec<NodeId>> {
+    let key = |n: NodeId| {
+        let node = table.node(n);
+        (&node.intention, node.start)
+    };
+    let is_subsequence = |small: &[NodeId], big: &[NodeId]| {
+        let mut it = big.iter();
+        small.iter().all(|s| it.any(|b| key(*b) == key(*s)))
+    };
+    covers
+        .iter()
+        .filter(|u| !covers.iter().any(|other| other != *u && other.len() <= u.len() && is_subsequence(other, u)))
+        .cloned()
+        .collect()
+}
+
+/// Covers with the fewest distinct argument values among their roots.
+fn min_parameters(table: &Table, covers: &[Vec<NodeId>]) -> Vec<Vec<NodeId>> {
+    let params = |u: &[NodeId]| {
+        let mut seen = Vec::new();
+        for &n in u {
+            for a in table.node(n).intention.args.iter().flatten() {
+                if !seen.contains(&a) {
+                    seen.push(a);
+                }
+            }
+        }
+        seen.len()
+    };
+    let Some(best) = covers.iter().map(|u| params(u)).min() else { return Vec::new() };
+    covers.iter().filter(|u| params(u) == best).cloned().collect()
+}

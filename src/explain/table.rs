@@ -1,0 +1,551 @@
+//! Phase 1, SSCOVERS: every singleton sub-cover of every contiguous span of observations.
+//!
+//! Spans are completed in the order copct uses (start descending, end ascending), so when the
+//! span `[j, k)` is processed every shorter span it can be built from is complete. Each
+//! combination of child nodes is therefore examined exactly once (the semi-naive property),
+//! except single-child causes within the span, which are closed over with a worklist until
+//! nothing new appears. Child sequences are enumerated by walking the CAUSES prefix trie, so a
+//! sequence that starts like no child list of any method is never extended.
+
+use std::ops::ControlFlow;
+use std::time::Instant;
+
+use rustc_hash::FxHashMap;
+
+use super::Observations;
+use crate::causes::{CauseEntry, Causes, Prefix};
+use crate::ir::{Domain, TaskId, TaskTemplate, Term, Value};
+use crate::logic::{Env, EvalError, Evaluator, Flow, State, Stop};
+
+/// Index of a node in the table.
+pub type NodeId = u32;
+
+/// A task as EXPLAIN infers it: an argument is `None` where an ignorable (`?_x`) parameter
+/// could not be determined.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Intention {
+    /// The task.
+    pub task: TaskId,
+    /// Its arguments.
+    pub args: Box<[Option<Value>]>,
+}
+
+/// A singleton sub-cover: an intention covering the observations `[start, end)`.
+#[derive(Clone, Debug)]
+pub struct Node {
+    /// The task and arguments.
+    pub intention: Intention,
+    /// First covered observation.
+    pub start: u32,
+    /// One past the last covered observation.
+    pub end: u32,
+    /// The ways it causes its span; empty for an observation itself. The first one only uses
+    /// nodes created before this one, so following first derivations always terminates.
+    pub derivations: Vec<Derivation>,
+    /// Tree statistics for the parsimony criteria.
+    pub stats: Stats,
+}
+
+/// One way a node causes its span: a CAUSES entry and the child nodes it matched.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Derivation {
+    /// Index into `Causes::entries`.
+    pub entry: u32,
+    /// The children, in order.
+    pub children: Box<[NodeId]>,
+    /// Arguments of the entry's elided (empty) children, in the entry's order.
+    pub empty: Box<[Args]>,
+}
+
+/// Arguments of an intention.
+pub type Args = Box<[Option<Value>]>;
+
+/// A parent found for a child sequence.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Parent {
+    /// The parent's arguments.
+    pub args: Args,
+    /// Arguments of the elided children.
+    pub empty: Box<[Args]>,
+}
+
+/// Covering-tree statistics of a node, each the best over its derivations for the criterion
+/// that uses it (as copct keeps one table row per derivation).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Stats {
+    /// Longest shortest causal chain to a leaf (minimax depth maximises the minimum of these).
+    pub depth_min: i64,
+    /// Longest causal chain to a leaf.
+    pub depth_max: i64,
+    /// Fewest nodes in its covering tree.
+    pub size_min: i64,
+    /// Most nodes in its covering tree.
+    pub size_max: i64,
+}
+
+impl Stats {
+    const LEAF: Stats = Stats { depth_min: 0, depth_max: 0, size_min: 1, size_max: 1 };
+}
+
+/// The g table.
+#[derive(Clone, Debug, Default)]
+pub struct Table {
+    /// Every node.
+    pub nodes: Vec<Node>,
+    /// Nodes by start position, in creation order.
+    pub by_start: Vec<Vec<NodeId>>,
+    index: FxHashMap<(Intention, u32, u32), NodeId>,
+}
+
+impl Table {
+    /// The node of an intention over a span, if any.
+    pub fn find(&self, intention: &Intention, start: u32, end: u32) -> Option<NodeId> {
+        self.index.get(&(intention.clone(), start, end)).copied()
+    }
+
+    /// The node.
+    pub fn node(&self, id: NodeId) -> &Node {
+        &self.nodes[id as usize]
+    }
+}
+
+/// Limits on phase 1.
+#[derive(Clone, Copy, Debug)]
+pub struct Budget {
+    /// Stop when this instant passes.
+    pub deadline: Option<Instant>,
+    /// Refuse to grow the table beyond this many nodes.
+    pub max_nodes: usize,
+}
+
+/// How phase 1 ended early.
+#[derive(Debug)]
+pub enum Interrupted {
+    /// The deadline passed.
+    TimedOut,
+    /// The node limit was reached.
+    TooLarge,
+    /// A condition could not be evaluated.
+    Eval(EvalError),
+}
+
+/// Context shared by phase 1 and the mid-level checks of phase 2.
+pub struct Cx<'a> {
+    /// The domain.
+    pub domain: &'a Domain,
+    /// Its CAUSES table.
+    pub causes: &'a Causes,
+    /// The observations and states.
+    pub obs: &'a Observations,
+}
+
+/// Builds the table; when interrupted, also says why (the table then holds what was found).
+pub fn build(cx: &Cx<'_>, budget: Budget) -> (Table, Option<Interrupted>) {
+    let n = cx.obs.len();
+    let mut table = Table { nodes: Vec::new(), by_start: vec![Vec::new(); n + 1], index: FxHashMap::default() };
+    let mut env = Env::new();
+    let mut found = Vec::new();
+    let mut ticks = 0u32;
+    for j in (0..n).rev() {
+        for k in j + 1..=n {
+            let mut current: Vec<NodeId> = Vec::new();
+            if k == j + 1 {
+                let w = &cx.obs.actions[j];
+                let intention = Intention { task: w.task, args: w.args.iter().cloned().map(Some).collect() };
+                current.push(insert(&mut table, intention, j as u32, k as u32, None));
+            }
+            // Combinations of two or more children, all from complete shorter spans.
+            let mut chosen = Vec::new();
+            let walk = combinations(
+                cx,
+                &mut table,
+                &mut env,
+                &mut found,
+                &mut current,
+                &mut chosen,
+                j,
+                j,
+                k,
+                cx.causes.root(),
+                &mut ticks,
+                budget,
+            );
+            if let Err(e) = walk {
+                return (table, Some(e));
+            }
+            // Single-child causes within the span, until nothing new appears.
+            let mut i = 0;
+            while i < current.len() {
+                let child = current[i];
+                i += 1;
+                let Some(prefix) = cx.causes.step(cx.causes.root(), table.node(child).intention.task) else { continue };
+                for &entry in cx.causes.entries_at(prefix) {
+                    if let Err(e) =
+                        derive(cx, &mut table, &mut env, &mut found, &mut current, entry, &[child], j, k, budget)
+                    {
+                        return (table, Some(e));
+                    }
+                }
+            }
+        }
+    }
+    compute_stats(&mut table);
+    (table, None)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn combinations(
+    cx: &Cx<'_>,
+    table: &mut Table,
+    env: &mut Env,
+    found: &mut Vec<Parent>,
+    current: &mut Vec<NodeId>,
+    chosen: &mut Vec<NodeId>,
+    j: usize,
+    p: usize,
+    k: usize,
+    prefix: Prefix,
+    ticks: &mut u32,
+    budget: Budget,
+) -> Result<(), Interrupted> {
+    if p == k {
+        if chosen.len() >= 2 {
+            for &entry in cx.causes.entries_at(prefix) {
+                derive(cx, table, env, found, current, entry, chosen, j, k, budget)?;
+            }
+        }
+        return Ok(());
+    }
+    if chosen.len() == cx.causes.max_len || !cx.causes.extends(prefix) {
+        return Ok(());
+    }
+    *ticks += 1;
+    if *ticks % 1024 == 0 && budget.deadline.is_some_and(|d| Instant::now() > d) {
+        return Err(Interrupted::TimedOut);
+    }
+    // Index-based: the list of nodes at `p` does not change while span `[j, k)` is built,
+    // except at `p == j`, where only nodes ending at `k` are added, and those are skipped.
+    for i in 0..table.by_start[p].len() {
+        let child = table.by_start[p][i];
+        let node = table.node(child);
+        let end = node.end as usize;
+        // A single child spanning the whole span is a unary cause, closed over separately.
+        if end > k || (p == j && end == k) {
+            continue;
+        }
+        let Some(next) = cx.causes.step(prefix, node.intention.task) else { continue };
+        chosen.push(child);
+        let r = combinations(cx, table, env, found, current, chosen, j, end, k, next, ticks, budget);
+        chosen.pop();
+        r?;
+    }
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn derive(
+    cx: &Cx<'_>,
+    table: &mut Table,
+    env: &mut Env,
+    found: &mut Vec<Parent>,
+    current: &mut Vec<NodeId>,
+    entry: u32,
+    children: &[NodeId],
+    j: usize,
+    k: usize,
+    budget: Budget,
+) -> Result<(), Interrupted> {
+    found.clear();
+    parents(cx, table, env, entry, children, j, k, found).map_err(Interrupted::Eval)?;
+    let parent = cx.causes.entries[entry as usize].parent;
+    for found in found.drain(..) {
+        let intention = Intention { task: parent, args: found.args };
+        let before = table.nodes.len();
+        let derivation = Derivation { entry, children: children.into(), empty: found.empty };
+        let id = insert(table, intention, j as u32, k as u32, Some(derivation));
+        if table.nodes.len() > before {
+            current.push(id);
+            if table.nodes.len() > budget.max_nodes {
+                return Err(Interrupted::TooLarge);
+            }
+        }
+    }
+    Ok(())
+}
+
+fn insert(table: &mut Table, intention: Intention, start: u32, end: u32, derivation: Option<Derivation>) -> NodeId {
+    let key = (intention, start, end);
+    let id = match table.index.get(&key) {
+        Some(&id) => id,
+        None => {
+            let id = table.nodes.len() as NodeId;
+            table.nodes.push(Node {
+                intention: key.0.clone(),
+                start,
+                end,
+                derivations: Vec::new(),
+                stats: Stats::LEAF,
+            });
+            table.by_start[start as usize].push(id);
+            table.index.insert(key, id);
+            id
+        }
+    };
+    if let Some(d) = derivation {
+        let node = &mut table.nodes[id as usize];
+        if !node.derivations.contains(&d) {
+            node.derivations.push(d);
+        }
+    }
+    id
+}
+
+/// Every parent intention that the CAUSES entry yields for these children over `[j, k)`.
+#[allow(clippy::too_many_arguments)]
+pub fn parents(
+    cx: &Cx<'_>,
+    table: &Table,
+    env: &mut Env,
+    entry: u32,
+    children: &[NodeId],
+    j: usize,
+    k: usize,
+    out: &mut Vec<Parent>,
+) -> Result<(), EvalError> {
+    let e = &cx.causes.entries[entry as usize];
+    let method = &cx.domain.methods[e.method.index()];
+    let branch = &method.branches[e.branch];
+    // A parent's state is the state before its first child.
+    let eval = Evaluator::new(cx.domain, &cx.obs.states[j]);
+    let mark = env.mark();
+    let base = env.push_frame(method.vars.len());
+    let mut deferred: Vec<(&Term, &Value)> = Vec::new();
+    let mut ok = true;
+    'unify: for (template, &child) in e.children.iter().zip(children) {
+        for (t, a) in template.args.iter().zip(table.node(child).intention.args.iter()) {
+            match (t, a) {
+                // An unknown argument constrains nothing.
+                (_, None) => {}
+                (Term::Call(_), Some(v)) => deferred.push((t, v)),
+                (t, Some(v)) => {
+                    if !eval.unify_with(env, t, base, v)? {
+                        ok = false;
+                        break 'unify;
+                    }
+                }
+            }
+        }
+    }
+    let mut result = Ok(());
+    if ok {
+        let child_starts: Vec<usize> = children.iter().map(|&c| table.node(c).start as usize).collect();
+        let flow = eval.satisfy(env, &branch.pre, base, &mut |env| {
+            for (t, v) in &deferred {
+                match eval.value(env, t, base) {
+                    Ok(x) if x == **v => {}
+                    Ok(_) => return ControlFlow::Continue(()),
+                    Err(err) => return ControlFlow::Break(Stop::Error(err)),
+                }
+            }
+            elided(cx, env, e, &child_starts, k, base, 0, &mut |env| {
+                let mut args = Vec::with_capacity(method.head.len());
+                for t in method.head.iter() {
+                    match eval.try_value(env, t, base) {
+                        Ok(v) => args.push(v),
+                        Err(err) => return ControlFlow::Break(Stop::Error(err)),
+                    }
+                }
+                let mut empty = Vec::with_capacity(e.elided.len());
+                for (_, template) in e.elided.iter() {
+                    match template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>() {
+                        Ok(a) => empty.push(a),
+                        Err(err) => return ControlFlow::Break(Stop::Error(err)),
+                    }
+                }
+                match earlier_branch_holds(&eval, env, e, &args) {
+                    Ok(true) => {}
+                    Ok(false) => {
+                        let parent = Parent { args: args.into(), empty: empty.into() };
+                        if !out.contains(&parent) {
+                            out.push(parent);
+                        }
+                    }
+                    Err(err) => return ControlFlow::Break(Stop::Error(err)),
+                }
+                ControlFlow::Continue(())
+            })
+        });
+        if let ControlFlow::Break(Stop::Error(err)) = flow {
+            result = Err(err);
+        }
+    }
+    env.undo(mark);
+    env.pop_frame(base);
+    result
+}
+
+/// SHOP's if-then-else: the branch applies only if no earlier branch's precondition holds
+/// for the same (ground) task.
+fn earlier_branch_holds(
+    eval: &Evaluator<'_>,
+    env: &mut Env,
+    e: &CauseEntry,
+    args: &[Option<Value>],
+) -> Result<bool, EvalError> {
+    if e.branch == 0 {
+        return Ok(false);
+    }
+    let method = &eval.domain.methods[e.method.index()];
+    let mark = env.mark();
+    let base = env.push_frame(method.vars.len());
+    let mut result = Ok(false);
+    let mut head_ok = true;
+    for (t, a) in method.head.iter().zip(args) {
+        if let Some(v) = a {
+            match eval.unify_with(env, t, base, v) {
+                Ok(true) => {}
+                Ok(false) => head_ok = false,
+                Err(err) => result = Err(err),
+            }
+        }
+    }
+    if head_ok && result.is_ok() {
+        for earlier in &method.branches[..e.branch] {
+            match eval.holds(env, &earlier.pre, base) {
+                Ok(true) => {
+                    result = Ok(true);
+                    break;
+                }
+                Ok(false) => {}
+                Err(err) => {
+                    result = Err(err);
+                    break;
+                }
+            }
+        }
+    }
+    env.undo(mark);
+    env.pop_frame(base);
+    result
+}
+
+/// Checks, one after another, that each elided child can decompose to nothing in the state
+/// where it would stand (before the next kept child, or after the span).
+#[allow(clippy::too_many_arguments)]
+fn elided(
+    cx: &Cx<'_>,
+    env: &mut Env,
+    e: &CauseEntry,
+    child_starts: &[usize],
+    k: usize,
+    base: usize,
+    i: usize,
+    done: &mut dyn FnMut(&mut Env) -> Flow,
+) -> Flow {
+    let Some((at, template)) = e.elided.get(i) else { return done(env) };
+    let position = child_starts.get(*at).copied().unwrap_or(k);
+    let state = &cx.obs.states[position];
+    empty(cx.domain, state, env, template, base, 0, &mut |env| elided(cx, env, e, child_starts, k, base, i + 1, done))
+}
+
+/// Nullable tasks nested deeper than this are not followed (a cycle of empty decompositions).
+pub const MAX_EMPTY_DEPTH: usize = 64;
+
+/// Whether a task can decompose to nothing in `state`: some method's first applicable branch
+/// (if-then-else) has a precondition that holds and only children that are empty too.
+pub fn empty(
+    domain: &Domain,
+    state: &State,
+    env: &mut Env,
+    task: &TaskTemplate,
+    caller: usize,
+    depth: usize,
+    k: &mut dyn FnMut(&mut Env) -> Flow,
+) -> Flow {
+    if depth > MAX_EMPTY_DEPTH {
+        return ControlFlow::Continue(());
+    }
+    let eval = Evaluator::new(domain, state);
+    for &m in domain.methods_of(task.task) {
+        let method = &domain.methods[m.index()];
+        let mark = env.mark();
+        let base = env.push_frame(method.vars.len());
+        let mut flow = ControlFlow::Continue(());
+        let mut head_ok = true;
+        for (h, a) in method.head.iter().zip(task.args.iter()) {
+            match eval.unify(env, h, base, a, caller) {
+                Ok(true) => {}
+                Ok(false) => head_ok = false,
+                Err(err) => flow = ControlFlow::Break(Stop::Error(err)),
+            }
+        }
+        if head_ok && flow.is_continue() {
+            for branch in &method.branches {
+                let mut any = false;
+                let children = branch.subtasks.templates();
+                flow = eval.satisfy(env, &branch.pre, base, &mut |env| {
+                    any = true;
+                    all_empty(domain, state, env, &children, base, depth + 1, k)
+                });
+                if flow.is_break() || any {
+                    break;
+                }
+            }
+        }
+        env.undo(mark);
+        env.pop_frame(base);
+        flow?;
+    }
+    ControlFlow::Continue(())
+}
+
+fn all_empty(
+    domain: &Domain,
+    state: &State,
+    env: &mut Env,
+    tasks: &[&TaskTemplate],
+    base: usize,
+    depth: usize,
+    k: &mut dyn FnMut(&mut Env) -> Flow,
+) -> Flow {
+    match tasks.split_first() {
+        None => k(env),
+        Some((first, rest)) => empty(domain, state, env, first, base, depth, &mut |env| {
+            all_empty(domain, state, env, rest, base, depth, k)
+        }),
+    }
+}
+
+/// Statistics in creation order. Only derivations through older nodes count: they cannot
+/// form a cycle (a unary cause chain can lead back to a node), and every node's first
+/// derivation is one of them, so one pass gives final values.
+fn compute_stats(table: &mut Table) {
+    for i in 0..table.nodes.len() {
+        let mut best: Option<Stats> = None;
+        for d in &table.nodes[i].derivations {
+            if d.children.iter().any(|&c| c as usize >= i) {
+                continue;
+            }
+            let mut s = Stats { depth_min: i64::MAX, depth_max: 0, size_min: 1, size_max: 1 };
+            for &c in d.children.iter() {
+                let kid = table.nodes[c as usize].stats;
+                s.depth_min = s.depth_min.min(kid.depth_min + 1);
+                s.depth_max = s.depth_max.max(kid.depth_max + 1);
+                s.size_min += kid.size_min;
+                s.size_max += kid.size_max;
+            }
+            best = Some(match best {
+                None => s,
+                Some(b) => Stats {
+                    depth_min: b.depth_min.max(s.depth_min),
+                    depth_max: b.depth_max.max(s.depth_max),
+                    size_min: b.size_min.min(s.size_min),
+                    size_max: b.size_max.max(s.size_max),
+                },
+            });
+        }
+        if let Some(b) = best {
+            table.nodes[i].stats = b;
+        }
+    }
+}

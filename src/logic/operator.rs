@@ -1,0 +1,113 @@
+//! Applying operators: ground effects from the first satisfier, apply, undo.
+
+use std::ops::ControlFlow;
+
+use super::{Env, EvalError, Evaluator, State, Stop};
+use crate::ir::{Cond, Domain, OperatorId, PredId, Value};
+
+/// The ground effects of one operator application.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Effects {
+    /// Facts to delete (first).
+    pub delete: GroundAtoms,
+    /// Facts to add (then).
+    pub add: GroundAtoms,
+}
+
+/// Ground atoms by predicate.
+pub type GroundAtoms = Vec<(PredId, Box<[Value]>)>;
+
+/// What `State::apply` changed, to put it back exactly.
+#[derive(Clone, Debug, Default)]
+pub struct Undo {
+    removed: Vec<(PredId, usize, Box<[Value]>)>,
+    added: Vec<(PredId, Box<[Value]>)>,
+}
+
+/// The effects of applying `op` with these head arguments, using the first satisfier of its
+/// precondition as SHOP does; `None` when the precondition does not hold.
+pub fn effects(domain: &Domain, state: &State, op: OperatorId, args: &[Value]) -> Result<Option<Effects>, EvalError> {
+    let op = &domain.operators[op.index()];
+    let eval = Evaluator::new(domain, state);
+    let mut env = Env::new();
+    let base = env.push_frame(op.vars.len());
+    for (t, v) in op.head.iter().zip(args) {
+        if !eval.unify_with(&mut env, t, base, v)? {
+            return Ok(None);
+        }
+    }
+    let mut result: Option<Result<Effects, EvalError>> = None;
+    let flow = eval.satisfy(&mut env, &op.pre, base, &mut |env| {
+        let ground = |atoms: &[crate::ir::Atom], env: &Env| -> Result<GroundAtoms, EvalError> {
+            atoms
+                .iter()
+                .map(|a| {
+                    Ok((a.pred, a.args.iter().map(|t| eval.value(env, t, base)).collect::<Result<Box<[Value]>, _>>()?))
+                })
+                .collect()
+        };
+        result = Some(ground(&op.delete, env).and_then(|delete| Ok(Effects { delete, add: ground(&op.add, env)? })));
+        ControlFlow::Break(Stop::Done)
+    });
+    if let ControlFlow::Break(Stop::Error(e)) = flow {
+        return Err(e);
+    }
+    result.transpose()
+}
+
+/// The first conjunct of an operator's precondition that fails (for "why not applicable"),
+/// as an index into its top-level conjunction.
+pub fn failing_conjunct(
+    domain: &Domain,
+    state: &State,
+    op: OperatorId,
+    args: &[Value],
+) -> Result<Option<usize>, EvalError> {
+    let op = &domain.operators[op.index()];
+    let eval = Evaluator::new(domain, state);
+    let conjuncts: Vec<&Cond> = match &op.pre {
+        Cond::And(items) => items.iter().collect(),
+        other => vec![other],
+    };
+    for n in 1..=conjuncts.len() {
+        let prefix = Cond::And(conjuncts[..n].iter().map(|c| (*c).clone()).collect());
+        let mut env = Env::new();
+        let base = env.push_frame(op.vars.len());
+        let mut head_ok = true;
+        for (t, v) in op.head.iter().zip(args) {
+            head_ok &= eval.unify_with(&mut env, t, base, v)?;
+        }
+        if !head_ok || !eval.holds(&mut env, &prefix, base)? {
+            return Ok(Some(n - 1));
+        }
+    }
+    Ok(None)
+}
+
+impl State {
+    /// Applies effects: deletes, then adds. Returns what to undo.
+    pub fn apply(&mut self, effects: &Effects) -> Undo {
+        let mut undo = Undo::default();
+        for (p, args) in &effects.delete {
+            if let Some(at) = self.remove(*p, args) {
+                undo.removed.push((*p, at, args.clone()));
+            }
+        }
+        for (p, args) in &effects.add {
+            if self.insert(*p, args.clone()) {
+                undo.added.push((*p, args.clone()));
+            }
+        }
+        undo
+    }
+
+    /// Reverts an `apply`.
+    pub fn undo(&mut self, undo: Undo) {
+        for (p, args) in undo.added.into_iter().rev() {
+            self.remove_added(p, &args);
+        }
+        for (p, at, args) in undo.removed.into_iter().rev() {
+            self.restore(p, at, args);
+        }
+    }
+}

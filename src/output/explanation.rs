@@ -1,0 +1,214 @@
+//! Explanations as text (indented trees), JSON, and DOT (the covering forest).
+
+use serde::Serialize;
+use serde_json::Value as Json;
+
+use crate::causes::Causes;
+use crate::explain::{Explanation, Intention, NodeId, Observations, Status, Tree, tree};
+use crate::ir::Domain;
+
+/// What rendering an explanation needs.
+pub struct View<'a> {
+    /// The domain.
+    pub domain: &'a Domain,
+    /// Its CAUSES table.
+    pub causes: &'a Causes,
+    /// The observations.
+    pub obs: &'a Observations,
+    /// The explanation.
+    pub explanation: &'a Explanation,
+}
+
+/// `(name arg …)` with `_` for unknown arguments.
+pub fn intention_text(domain: &Domain, i: &Intention) -> String {
+    let mut s = format!("({}", domain.tasks[i.task.index()].name);
+    for a in i.args.iter() {
+        s.push(' ');
+        match a {
+            Some(v) => s.push_str(&v.to_string()),
+            None => s.push('_'),
+        }
+    }
+    s.push(')');
+    s
+}
+
+/// `[name, arg…]` with `null` for unknown arguments.
+pub fn intention_json(domain: &Domain, i: &Intention) -> Json {
+    let mut items = vec![Json::String(domain.tasks[i.task.index()].name.to_string())];
+    items.extend(
+        i.args.iter().map(|a| a.as_ref().map_or(Json::Null, |v| serde_json::to_value(v).unwrap_or(Json::Null))),
+    );
+    Json::Array(items)
+}
+
+/// A tree in the planner's format: `[name, arg…]` for an action,
+/// `{"task": [...], "branch": LABEL, "children": [...]}` for a compound task.
+pub fn tree_json(domain: &Domain, t: &Tree) -> Json {
+    match t {
+        Tree::Action { task, .. } => intention_json(domain, task),
+        Tree::Task { task, branch, children, .. } => serde_json::json!({
+            "task": intention_json(domain, task),
+            "branch": branch,
+            "children": children.iter().map(|c| tree_json(domain, c)).collect::<Vec<_>>(),
+        }),
+    }
+}
+
+fn status_text(s: Status) -> &'static str {
+    match s {
+        Status::Complete => "complete",
+        Status::TimedOut => "timed out",
+        Status::CoverLimit => "cover limit reached",
+    }
+}
+
+fn count(c: Option<u128>) -> String {
+    c.map_or_else(|| "unknown".to_string(), |c| c.to_string())
+}
+
+impl View<'_> {
+    fn tree(&self, node: NodeId) -> Tree {
+        tree(self.domain, self.causes, self.obs, &self.explanation.table, node)
+    }
+
+    /// Readable text: counts, then each selected cover as indented trees.
+    pub fn text(&self) -> String {
+        let e = self.explanation;
+        let mut out = format!(
+            "{} observations: {}\ntop-level covers: {}; minimum cardinality: {} ({} of them)\n{}: {} selected, {} shown\n",
+            e.observations,
+            status_text(e.status),
+            count(e.counts.top_level),
+            e.counts.cardinality.map_or_else(|| "unknown".to_string(), |c| c.to_string()),
+            count(e.counts.min_cardinality),
+            serde_json::to_value(e.parsimony).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default(),
+            count(e.counts.selected),
+            e.covers.len()
+        );
+        for (i, cover) in e.covers.iter().enumerate() {
+            let roots: Vec<String> =
+                cover.iter().map(|&r| intention_text(self.domain, &e.table.node(r).intention)).collect();
+            out.push_str(&format!("\ncover {}: {}\n", i + 1, roots.join(" ")));
+            for &r in cover {
+                self.tree_text(&self.tree(r), 1, &mut out);
+            }
+        }
+        out
+    }
+
+    fn tree_text(&self, t: &Tree, depth: usize, out: &mut String) {
+        let pad = "  ".repeat(depth);
+        match t {
+            Tree::Action { task, at } => out.push_str(&format!("{pad}{} @{at}\n", intention_text(self.domain, task))),
+            Tree::Task { task, branch, start, end, children } => {
+                out.push_str(&format!("{pad}{} [{start},{end}) by {branch}\n", intention_text(self.domain, task)));
+                for c in children {
+                    self.tree_text(c, depth + 1, out);
+                }
+            }
+        }
+    }
+
+    /// The JSON document (the keys are part of htnc's interface).
+    pub fn json(&self) -> ExplanationJson {
+        let e = self.explanation;
+        ExplanationJson {
+            status: e.status,
+            observations: e.observations,
+            parsimony: e.parsimony,
+            counts: CountsJson {
+                top_level: e.counts.top_level,
+                min_cardinality: e.counts.min_cardinality,
+                cardinality: e.counts.cardinality,
+                selected: e.counts.selected,
+            },
+            covers: e
+                .covers
+                .iter()
+                .map(|cover| CoverJson {
+                    roots: cover
+                        .iter()
+                        .map(|&r| {
+                            let node = e.table.node(r);
+                            RootJson {
+                                task: intention_json(self.domain, &node.intention),
+                                start: node.start,
+                                end: node.end,
+                                tree: tree_json(self.domain, &self.tree(r)),
+                            }
+                        })
+                        .collect(),
+                })
+                .collect(),
+        }
+    }
+
+    /// Graphviz DOT of the covering forests of the selected covers, one cluster per cover.
+    pub fn dot(&self) -> String {
+        let mut out = String::from(
+            "digraph explanation {\n  rankdir=TB;\n  node [shape=box, style=rounded, fontname=\"Helvetica\"];\n",
+        );
+        let mut next = 0usize;
+        for (i, cover) in self.explanation.covers.iter().enumerate() {
+            out.push_str(&format!("  subgraph cluster_{} {{\n    label=\"cover {}\";\n", i + 1, i + 1));
+            for &r in cover {
+                self.tree_dot(&self.tree(r), &mut next, &mut out);
+            }
+            out.push_str("  }\n");
+        }
+        out.push_str("}\n");
+        out
+    }
+
+    fn tree_dot(&self, t: &Tree, next: &mut usize, out: &mut String) -> usize {
+        let id = *next;
+        *next += 1;
+        match t {
+            Tree::Action { task, at } => {
+                let label = format!("{} @{at}", intention_text(self.domain, task));
+                out.push_str(&format!("    n{id} [label={label:?}, shape=ellipse, style=solid];\n"));
+            }
+            Tree::Task { task, branch, start, end, children } => {
+                let label = format!("{}\\n[{start},{end}) {branch}", intention_text(self.domain, task));
+                out.push_str(&format!("    n{id} [label=\"{}\"];\n", label.replace('"', "\\\"")));
+                for c in children {
+                    let child = self.tree_dot(c, next, out);
+                    out.push_str(&format!("    n{id} -> n{child};\n"));
+                }
+            }
+        }
+        id
+    }
+}
+
+/// `htnc explain --format json`.
+#[derive(Serialize)]
+pub struct ExplanationJson {
+    status: Status,
+    observations: usize,
+    parsimony: crate::explain::Parsimony,
+    counts: CountsJson,
+    covers: Vec<CoverJson>,
+}
+
+#[derive(Serialize)]
+struct CountsJson {
+    top_level: Option<u128>,
+    min_cardinality: Option<u128>,
+    cardinality: Option<i64>,
+    selected: Option<u128>,
+}
+
+#[derive(Serialize)]
+struct CoverJson {
+    roots: Vec<RootJson>,
+}
+
+#[derive(Serialize)]
+struct RootJson {
+    task: Json,
+    start: u32,
+    end: u32,
+    tree: Json,
+}
