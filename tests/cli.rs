@@ -44,3 +44,49 @@ fn check_exit_codes() {
     // Warnings alone do not fail a check.
     assert_eq!(common::htnc(&["check", "tests/cases/err/undefined-predicate.htn"]).code, 0);
 }
+
+#[test]
+fn explanations_of_the_bundled_examples() {
+    for (name, domain, obs) in [
+        ("toy-fig2e", "domains/toy.htn", "examples/toy-fig2e.json"),
+        ("toy-gmr", "domains/toy.htn", "examples/toy-gmr.json"),
+        ("blocks-tower", "domains/blocks.htn", "examples/blocks-tower.json"),
+        ("blocks-tower-sexp", "domains/blocks.htn", "examples/blocks-tower.obs"),
+    ] {
+        for parsimony in ["top-level", "min-cardinality"] {
+            for format in ["text", "json", "dot"] {
+                let run = common::htnc(&["explain", domain, obs, "--parsimony", parsimony, "--format", format]);
+                assert_eq!(run.code, 0, "{name}: {}", run.stderr);
+                insta::assert_snapshot!(format!("explain__{name}__{parsimony}__{format}"), run.stdout);
+            }
+        }
+    }
+}
+
+#[test]
+fn explain_json_has_the_documented_keys() {
+    let run = common::htnc(&["explain", "domains/toy.htn", "examples/toy-gmr.json", "--format", "json"]);
+    let json: serde_json::Value = serde_json::from_str(&run.stdout).expect("JSON");
+    assert_eq!(json["status"], "complete");
+    assert_eq!(json["observations"], 6);
+    assert_eq!(json["counts"]["top_level"], 3);
+    assert_eq!(json["counts"]["min_cardinality"], 1);
+    assert_eq!(json["parsimony"], "min-cardinality");
+    let root = &json["covers"][0]["roots"][0];
+    assert_eq!(root["task"], serde_json::json!(["t"]));
+    assert_eq!((root["start"].as_u64(), root["end"].as_u64()), (Some(0), Some(6)));
+    assert_eq!(root["tree"]["children"][0]["children"][0], serde_json::json!(["!g"]));
+}
+
+#[test]
+fn explain_reports_bad_observations() {
+    let run = common::htnc(&["explain", "domains/blocks.htn", "tests/cases/obs/not-applicable.json"]);
+    assert_eq!(run.code, 1);
+    insta::assert_snapshot!("explain__not_applicable", run.stderr);
+    let run = common::htnc(&["explain", "domains/blocks.htn", "tests/cases/obs/unknown-action.obs"]);
+    assert_eq!(run.code, 1);
+    insta::assert_snapshot!("explain__unknown_action", run.stderr);
+    let run = common::htnc(&["explain", "domains/blocks.htn", "tests/cases/obs/typo-key.json"]);
+    assert_eq!(run.code, 1);
+    insta::assert_snapshot!("explain__typo_key", run.stderr);
+}

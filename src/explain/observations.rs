@@ -368,13 +368,23 @@ fn failing_literal(
 ) -> Result<String, EvalError> {
     let operator = &domain.operators[op.index()];
     let printer = sexpr::Printer { domain, vars: &operator.vars };
-    Ok(match logic::failing_conjunct(domain, state, op, args)? {
+    let literal = match logic::failing_conjunct(domain, state, op, args)? {
         Some(i) => match &operator.pre {
             crate::ir::Cond::And(items) => printer.cond(&items[i]),
             other => printer.cond(other),
         },
         None => printer.cond(&operator.pre),
-    })
+    };
+    let bindings: Vec<String> = operator
+        .head
+        .iter()
+        .zip(args)
+        .filter_map(|(t, v)| match t {
+            crate::ir::Term::Var(var) => Some(format!("?{} = {v}", operator.vars.names[var.0 as usize])),
+            _ => None,
+        })
+        .collect();
+    Ok(if bindings.is_empty() { literal } else { format!("{literal}` with `{}", bindings.join(", ")) })
 }
 
 /// Uses the given state of each step; the state after the last action is that action's

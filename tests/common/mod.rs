@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests: one per boundary, so a refactor touches one place.
 #![allow(dead_code)]
 
+pub mod validate;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -67,4 +69,57 @@ pub fn corpora(sub: &str) -> Option<PathBuf> {
         eprintln!("NOTICE: skipping: corpus folder {} not found (set HTNC_CORPORA)", dir.display());
         None
     }
+}
+
+/// Compiles one domain source, failing the test with rendered diagnostics.
+pub fn compile(name: &str, text: &str) -> htnc::CompiledDomain {
+    let loaded = htnc::load(vec![Source::new(name, text)], &Hooks::builtin());
+    assert!(!loaded.has_errors(), "{}", rendered(&loaded));
+    loaded.domains.into_iter().next().expect("a domain")
+}
+
+/// A repository domain file, compiled.
+pub fn domain(path: &str) -> htnc::CompiledDomain {
+    let p = root().join(path);
+    let text = std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("{path}: {e}"));
+    compile(path, &text)
+}
+
+/// Observations from JSON text.
+pub fn observations(d: &htnc::CompiledDomain, json: &str) -> htnc::explain::Observations {
+    let source = Source::new("observations.json", json);
+    match htnc::explain::observations::read(&source, &d.domain) {
+        Ok(o) => o,
+        Err(errs) => panic!("{}", errs.iter().map(|e| render(e, &source, Style::PLAIN)).collect::<String>()),
+    }
+}
+
+/// Explains with a criterion and no cover limit worth mentioning.
+pub fn explain(
+    d: &htnc::CompiledDomain,
+    obs: &htnc::explain::Observations,
+    parsimony: htnc::explain::Parsimony,
+) -> htnc::explain::Explanation {
+    let options = htnc::explain::Options { parsimony, max_covers: 1_000_000, ..Default::default() };
+    htnc::explain::explain(&d.domain, &d.causes, obs, &options).expect("explain")
+}
+
+/// Covers as sorted lists of `name [start,end)` roots, for set comparisons.
+pub fn cover_set(d: &htnc::CompiledDomain, e: &htnc::explain::Explanation) -> std::collections::BTreeSet<Vec<String>> {
+    e.covers
+        .iter()
+        .map(|c| {
+            c.iter()
+                .map(|&r| {
+                    let n = e.table.node(r);
+                    format!(
+                        "{} [{},{})",
+                        htnc::output::explanation::intention_text(&d.domain, &n.intention),
+                        n.start,
+                        n.end
+                    )
+                })
+                .collect()
+        })
+        .collect()
 }

@@ -1,0 +1,34 @@
+//! EXPLAIN speed on the bundled domains: the complete explanation, counts included.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use htnc::explain::{Options, Parsimony, explain, observations};
+use htnc::{Hooks, Source};
+
+fn compiled(path: &str) -> htnc::CompiledDomain {
+    let source = Source::read(std::path::Path::new(path)).expect("domain");
+    let loaded = htnc::load(vec![source], &Hooks::builtin());
+    assert!(!loaded.has_errors());
+    loaded.domains.into_iter().next().expect("domain")
+}
+
+fn bench(c: &mut Criterion) {
+    let toy = compiled("domains/toy.htn");
+    let blocks = compiled("domains/blocks.htn");
+    let long_gmr: Vec<String> = (0..30).map(|i| format!("[\"!{}\"]", ["g", "m", "r"][i % 3])).collect();
+    let cases = [
+        ("toy-fig2e", &toy, std::fs::read_to_string("examples/toy-fig2e.json").expect("read")),
+        ("toy-gmr", &toy, std::fs::read_to_string("examples/toy-gmr.json").expect("read")),
+        ("toy-gmr-x5", &toy, format!("{{\"actions\": [{}]}}", long_gmr.join(","))),
+        ("blocks-tower", &blocks, std::fs::read_to_string("examples/blocks-tower.json").expect("read")),
+    ];
+    for (name, d, text) in &cases {
+        let obs = observations::read(&Source::new(*name, text.as_str()), &d.domain).expect("observations");
+        let options = Options { parsimony: Parsimony::MinCardinality, ..Options::default() };
+        c.bench_function(&format!("explain/{name}"), |b| {
+            b.iter(|| explain(&d.domain, &d.causes, &obs, &options).expect("explain"))
+        });
+    }
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

@@ -1,0 +1,146 @@
+//! EXPLAIN on the paper's examples and the bundled domains.
+
+mod common;
+
+use std::collections::BTreeSet;
+
+use htnc::explain::{Parsimony, Status, tree};
+
+fn set(items: &[&[&str]]) -> BTreeSet<Vec<String>> {
+    items.iter().map(|c| c.iter().map(|s| s.to_string()).collect()).collect()
+}
+
+#[test]
+fn fig_2e_top_level_covers() {
+    let d = common::domain("domains/toy.htn");
+    let obs = common::observations(&d, r#"{"actions": [["!w1"], ["!w2"], ["!w3"], ["!w4"]]}"#);
+    let e = common::explain(&d, &obs, Parsimony::TopLevel);
+    assert_eq!(e.status, Status::Complete);
+    // <v1, v3> covers the sequence too, but u1 causes it: it is mid-level.
+    let expected =
+        set(&[&["(u1) [0,4)"], &["(u2) [0,4)"], &["(v1) [0,2)", "(v4) [2,4)"], &["(v2) [0,2)", "(v3) [2,4)"]]);
+    assert_eq!(common::cover_set(&d, &e), expected);
+    assert_eq!(e.counts.top_level, Some(4));
+    assert_eq!(e.counts.cardinality, Some(1));
+    assert_eq!(e.counts.min_cardinality, Some(2));
+}
+
+#[test]
+fn gmr_top_level_and_minimum_cardinality_covers() {
+    let d = common::domain("domains/toy.htn");
+    let obs = common::observations(&d, r#"{"actions": [["!g"], ["!m"], ["!r"], ["!g"], ["!m"], ["!r"]]}"#);
+    let tl = common::explain(&d, &obs, Parsimony::TopLevel);
+    let expected =
+        set(&[&["(t) [0,6)"], &["(!g) [0,1)", "(!m) [1,2)", "(z) [2,6)"], &["(x) [0,4)", "(!m) [4,5)", "(!r) [5,6)"]]);
+    assert_eq!(common::cover_set(&d, &tl), expected);
+    assert_eq!(d.causes.max_len, 3);
+    let mc = common::explain(&d, &obs, Parsimony::MinCardinality);
+    assert_eq!(common::cover_set(&d, &mc), set(&[&["(t) [0,6)"]]));
+    assert_eq!((mc.counts.top_level, mc.counts.min_cardinality, mc.counts.selected), (Some(3), Some(1), Some(1)));
+}
+
+#[test]
+fn every_cover_of_the_bundled_examples_is_valid() {
+    for (domain, obs) in [
+        ("domains/toy.htn", "examples/toy-fig2e.json"),
+        ("domains/toy.htn", "examples/toy-gmr.json"),
+        ("domains/blocks.htn", "examples/blocks-tower.json"),
+    ] {
+        let d = common::domain(domain);
+        let text = std::fs::read_to_string(common::root().join(obs)).expect("read");
+        let o = common::observations(&d, &text);
+        let e = common::explain(&d, &o, Parsimony::TopLevel);
+        assert!(!e.covers.is_empty(), "{obs}: no cover");
+        for cover in &e.covers {
+            for &root in cover {
+                common::validate::validate(&d, &o, &tree(&d.domain, &d.causes, &o, &e.table, root));
+            }
+        }
+    }
+}
+
+#[test]
+fn blocks_tower_is_explained_as_two_moves() {
+    let d = common::domain("domains/blocks.htn");
+    let text = std::fs::read_to_string(common::root().join("examples/blocks-tower.json")).expect("read");
+    let o = common::observations(&d, &text);
+    let e = common::explain(&d, &o, Parsimony::MinCardinality);
+    assert_eq!(common::cover_set(&d, &e), set(&[&["(move a b) [0,4)", "(move c a) [4,6)"]]));
+    assert_eq!(e.counts.top_level, Some(2));
+}
+
+#[test]
+fn the_three_observation_forms_agree() {
+    let d = common::domain("domains/blocks.htn");
+    let json = std::fs::read_to_string(common::root().join("examples/blocks-tower.json")).expect("read");
+    let from_json = common::observations(&d, &json);
+    let sexp = common::source(&common::root().join("examples/blocks-tower.obs"));
+    let from_sexp = htnc::explain::observations::read(&sexp, &d.domain).expect("s-expression form");
+    assert_eq!(from_json.actions, from_sexp.actions);
+    assert_eq!(from_json.states, from_sexp.states);
+    // The steps form with the replayed states gives the same explanation.
+    let steps: Vec<String> = from_json
+        .actions
+        .iter()
+        .zip(&from_json.states)
+        .map(|(a, s)| {
+            let facts: Vec<serde_json::Value> = s
+                .facts(&d.domain)
+                .iter()
+                .map(|f| {
+                    serde_json::json!(
+                        [f.pred.as_str()]
+                            .into_iter()
+                            .map(serde_json::Value::from)
+                            .chain(f.args.iter().map(|v| serde_json::to_value(v).unwrap()))
+                            .collect::<Vec<_>>()
+                    )
+                })
+                .collect();
+            let action: Vec<serde_json::Value> =
+                std::iter::once(serde_json::Value::from(d.domain.tasks[a.task.index()].name.as_str()))
+                    .chain(a.args.iter().map(|v| serde_json::to_value(v).unwrap()))
+                    .collect();
+            serde_json::json!({"state": facts, "action": action}).to_string()
+        })
+        .collect();
+    let from_steps = common::observations(&d, &format!("{{\"steps\": [{}]}}", steps.join(",")));
+    assert_eq!(from_steps.states[..6], from_json.states[..6]);
+    let a = common::explain(&d, &from_json, Parsimony::TopLevel);
+    let b = common::explain(&d, &from_steps, Parsimony::TopLevel);
+    assert_eq!(common::cover_set(&d, &a), common::cover_set(&d, &b));
+}
+
+#[test]
+fn a_cover_limit_is_honoured_and_reported() {
+    let d = common::domain("domains/toy.htn");
+    let obs = common::observations(&d, r#"{"actions": [["!w1"], ["!w2"], ["!w3"], ["!w4"]]}"#);
+    let options = htnc::explain::Options { parsimony: Parsimony::TopLevel, max_covers: 2, ..Default::default() };
+    let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
+    assert_eq!(e.status, Status::CoverLimit);
+    assert_eq!(e.covers.len(), 2);
+    assert_eq!(e.counts.top_level, Some(4), "counts stay exact");
+}
+
+#[test]
+fn a_timeout_is_honoured_and_reported() {
+    let d = common::domain("domains/toy.htn");
+    let actions: Vec<String> = (0..400).map(|i| format!("[\"!{}\"]", ["g", "m", "r"][i % 3])).collect();
+    let obs = common::observations(&d, &format!("{{\"actions\": [{}]}}", actions.join(",")));
+    let options = htnc::explain::Options { timeout: Some(std::time::Duration::from_nanos(1)), ..Default::default() };
+    let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
+    assert_eq!(e.status, Status::TimedOut);
+    assert_eq!(e.counts.top_level, None, "no count is claimed after a time-out");
+}
+
+#[test]
+fn inapplicable_actions_name_the_step_and_the_failed_precondition() {
+    let d = common::domain("domains/blocks.htn");
+    let source = htnc::Source::new(
+        "bad.json",
+        r#"{"init": [["ontable", "a"], ["handempty"]], "actions": [["!pickup", "a"], ["!pickup", "a"]]}"#,
+    );
+    let errs = htnc::explain::observations::read(&source, &d.domain).expect_err("second pickup is not applicable");
+    let text = errs[0].to_string();
+    assert!(text.contains("action 1") && text.contains("(ontable ?b)"), "{text}");
+}
