@@ -10,9 +10,11 @@ pub mod ir;
 pub mod logic;
 pub mod output;
 pub mod pipeline;
+pub mod planner;
 pub mod source;
 pub mod suggest;
 pub mod syntax;
+pub mod tree;
 
 pub use diagnostics::HtncError;
 pub use hooks::Hooks;

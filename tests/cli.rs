@@ -90,3 +90,92 @@ fn explain_reports_bad_observations() {
     assert_eq!(run.code, 1);
     insta::assert_snapshot!("explain__typo_key", run.stderr);
 }
+
+#[test]
+fn plans_of_the_bundled_problems() {
+    for (name, domain, problem) in [
+        ("blocks", "domains/blocks.htn", "examples/blocks-problem.htn"),
+        ("toy", "domains/toy.htn", "examples/toy-problem.htn"),
+    ] {
+        for format in ["text", "json", "dot"] {
+            let run = common::htnc(&["plan", domain, problem, "--format", format]);
+            assert_eq!(run.code, 0, "{name}: {}", run.stderr);
+            insta::assert_snapshot!(format!("plan__{name}__{format}"), run.stdout);
+        }
+    }
+    let run = common::htnc(&[
+        "plan",
+        "domains/blocks.htn",
+        "examples/blocks-problem.htn",
+        "--final-state",
+        "--format",
+        "json",
+    ]);
+    insta::assert_snapshot!("plan__blocks__final_state", run.stdout);
+}
+
+#[test]
+fn plan_failures_say_where_the_search_got_stuck() {
+    let run = common::htnc(&["plan", "domains/blocks.htn", "examples/blocks-impossible.htn"]);
+    assert_eq!(run.code, 1);
+    insta::assert_snapshot!("plan__impossible", run.stdout);
+    let json = common::htnc(&["plan", "domains/blocks.htn", "examples/blocks-impossible.htn", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&json.stdout).expect("JSON");
+    assert_eq!(v["status"], "no-plan");
+    assert_eq!(v["failure"]["top_level"], serde_json::json!(["move", "a", "a"]));
+    let depth = common::htnc(&[
+        "plan",
+        "domains/blocks.htn",
+        "examples/blocks-problem.htn",
+        "--max-depth",
+        "1",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&depth.stdout).expect("JSON");
+    assert_eq!(v["status"], "depth-limit");
+}
+
+#[test]
+fn random_plans_are_reproducible_and_all_finds_several() {
+    let args =
+        ["plan", "domains/blocks.htn", "examples/blocks-problem.htn", "--random", "--seed", "42", "--format", "json"];
+    assert_eq!(common::htnc(&args).stdout, common::htnc(&args).stdout);
+    let all = common::htnc(&["plan", "domains/toy.htn", "examples/toy-problem.htn", "--all", "5", "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&all.stdout).expect("JSON");
+    // u1 has one method and t has one: exactly one plan exists.
+    assert_eq!(v["plans"].as_array().map(Vec::len), Some(1));
+    assert_eq!(v["status"], "found");
+}
+
+#[test]
+fn generated_sessions_are_explained_with_their_goal() {
+    let dir = std::env::temp_dir().join(format!("htnc-generate-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let out = dir.join("corpus.jsonl");
+    let run = common::htnc(&[
+        "generate",
+        "domains/blocks.htn",
+        "examples/blocks-goals.htn",
+        "--count",
+        "20",
+        "--seed",
+        "3",
+        "-o",
+        out.to_str().expect("path"),
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let text = std::fs::read_to_string(&out).expect("corpus");
+    let d = common::domain("domains/blocks.htn");
+    assert_eq!(text.lines().count(), 20);
+    for line in text.lines() {
+        let s: serde_json::Value = serde_json::from_str(line).expect("JSON line");
+        for key in ["id", "goal", "tree", "actions", "init"] {
+            assert!(s.get(key).is_some(), "missing {key}");
+        }
+        let obs =
+            common::observations(&d, &serde_json::json!({"init": s["init"], "actions": s["actions"]}).to_string());
+        common::roundtrip::recovered(&d, &obs, &[common::tree_from_json(&d, &s["tree"], &mut 0)]);
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

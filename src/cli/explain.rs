@@ -2,7 +2,6 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Duration;
 
 use htnc::diagnostics::render;
 use htnc::explain::{self, Options, Parsimony};
@@ -70,11 +69,7 @@ pub struct Explain {
 
 impl Explain {
     pub fn run(self) -> Result<ExitCode, CliError> {
-        let timeout = match self.timeout {
-            Some(t) if t.is_finite() && t > 0.0 => Some(Duration::from_secs_f64(t)),
-            Some(t) => return Err(CliError::Usage(format!("--timeout must be a positive number of seconds, not {t}"))),
-            None => None,
-        };
+        let timeout = super::plan::seconds(self.timeout)?;
         let loaded = common::load(std::slice::from_ref(&self.domain))?;
         if common::report(&loaded) {
             return Ok(ExitCode::from(1));

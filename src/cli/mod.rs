@@ -4,7 +4,9 @@ mod check;
 mod common;
 mod compile;
 mod explain;
+mod generate;
 mod hooks;
+mod plan;
 
 use std::process::ExitCode;
 
@@ -26,6 +28,10 @@ enum Command {
     Compile(compile::Compile),
     /// Explain observed actions: top-level covers pruned by parsimony.
     Explain(explain::Explain),
+    /// Plan a problem (SHOP2 semantics).
+    Plan(plan::Plan),
+    /// Generate a plan-recognition corpus (JSON lines) by random planning.
+    Generate(generate::Generate),
     /// List the built-in hooks.
     Hooks(hooks::HooksCmd),
 }
@@ -53,6 +59,8 @@ impl Cli {
             Command::Check(c) => c.run(),
             Command::Compile(c) => c.run(),
             Command::Explain(c) => c.run(),
+            Command::Plan(c) => c.run(),
+            Command::Generate(c) => c.run(),
             Command::Hooks(c) => c.run(),
         }
     }

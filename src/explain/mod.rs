@@ -14,10 +14,11 @@ use std::time::{Duration, Instant};
 use miette::Diagnostic;
 use thiserror::Error;
 
+pub use crate::tree::Tree;
 pub use covers::{CoverIter, Graph, Objective};
 pub use observations::{ObservationError, Observations};
 pub use table::{Intention, Node, NodeId, Table};
-pub use tree::{Tree, tree};
+pub use tree::tree;
 
 use crate::causes::Causes;
 use crate::ir::Domain;

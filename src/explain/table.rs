@@ -14,21 +14,12 @@ use rustc_hash::FxHashMap;
 
 use super::Observations;
 use crate::causes::{CauseEntry, Causes, Prefix};
-use crate::ir::{Domain, TaskId, TaskTemplate, Term, Value};
+use crate::ir::{Domain, TaskTemplate, Term, Value};
 use crate::logic::{Env, EvalError, Evaluator, Flow, State, Stop};
+pub use crate::tree::Intention;
 
 /// Index of a node in the table.
 pub type NodeId = u32;
-
-/// A task as EXPLAIN infers it: an argument is `None` where an ignorable (`?_x`) parameter
-/// could not be determined.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub struct Intention {
-    /// The task.
-    pub task: TaskId,
-    /// Its arguments.
-    pub args: Box<[Option<Value>]>,
-}
 
 /// A singleton sub-cover: an intention covering the observations `[start, end)`.
 #[derive(Clone, Debug)]

@@ -4,35 +4,11 @@
 use std::ops::ControlFlow;
 
 use super::Observations;
-use super::table::{Intention, MAX_EMPTY_DEPTH, NodeId, Table};
+use super::table::{MAX_EMPTY_DEPTH, NodeId, Table};
 use crate::causes::Causes;
 use crate::ir::{Domain, TaskKind};
 use crate::logic::{Env, Evaluator, State, Stop};
-
-/// A covering tree.
-#[derive(Clone, Debug, PartialEq)]
-pub enum Tree {
-    /// An observed action.
-    Action {
-        /// The action.
-        task: Intention,
-        /// Its position.
-        at: u32,
-    },
-    /// A compound task.
-    Task {
-        /// The task.
-        task: Intention,
-        /// The branch that produced the children.
-        branch: String,
-        /// First covered observation.
-        start: u32,
-        /// One past the last (equal to `start` for an empty decomposition).
-        end: u32,
-        /// Children in order.
-        children: Vec<Tree>,
-    },
-}
+use crate::tree::{Intention, Tree};
 
 /// The covering tree of a node.
 pub fn tree(domain: &Domain, causes: &Causes, obs: &Observations, table: &Table, node: NodeId) -> Tree {

@@ -71,6 +71,19 @@ pub enum EvalError {
         #[label("unbound here")]
         span: Span,
     },
+    /// An operator cost that is not a number.
+    #[error("the cost of this operator is `{value}`, not a number")]
+    #[diagnostic(
+        code(htnc::eval::cost_not_number),
+        help("an operator's cost (its last form) must evaluate to a finite number")
+    )]
+    NotNumber {
+        /// The operator.
+        #[label("this operator")]
+        span: Span,
+        /// What the cost evaluated to.
+        value: String,
+    },
     /// Axioms calling each other without end.
     #[error("axioms for `{pred}` recurse more than {limit} deep")]
     #[diagnostic(

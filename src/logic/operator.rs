@@ -12,6 +12,8 @@ pub struct Effects {
     pub delete: GroundAtoms,
     /// Facts to add (then).
     pub add: GroundAtoms,
+    /// The operator's cost for these bindings.
+    pub cost: f64,
 }
 
 /// Ground atoms by predicate.
@@ -46,7 +48,13 @@ pub fn effects(domain: &Domain, state: &State, op: OperatorId, args: &[Value]) -
                 })
                 .collect()
         };
-        result = Some(ground(&op.delete, env).and_then(|delete| Ok(Effects { delete, add: ground(&op.add, env)? })));
+        let cost = eval.value(env, &op.cost, base).and_then(|c| match c.as_f64() {
+            Some(c) if c.is_finite() => Ok(c),
+            _ => Err(EvalError::NotNumber { span: op.span, value: c.to_string() }),
+        });
+        result = Some(
+            cost.and_then(|cost| Ok(Effects { delete: ground(&op.delete, env)?, add: ground(&op.add, env)?, cost })),
+        );
         ControlFlow::Break(Stop::Done)
     });
     if let ControlFlow::Break(Stop::Error(e)) = flow {

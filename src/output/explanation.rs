@@ -3,8 +3,9 @@
 use serde::Serialize;
 use serde_json::Value as Json;
 
+use super::trees::{intention_json, intention_text, tree_dot, tree_json, tree_text};
 use crate::causes::Causes;
-use crate::explain::{Explanation, Intention, NodeId, Observations, Status, Tree, tree};
+use crate::explain::{Explanation, NodeId, Observations, Status, Tree, tree};
 use crate::ir::Domain;
 
 /// What rendering an explanation needs.
@@ -17,42 +18,6 @@ pub struct View<'a> {
     pub obs: &'a Observations,
     /// The explanation.
     pub explanation: &'a Explanation,
-}
-
-/// `(name arg …)` with `_` for unknown arguments.
-pub fn intention_text(domain: &Domain, i: &Intention) -> String {
-    let mut s = format!("({}", domain.tasks[i.task.index()].name);
-    for a in i.args.iter() {
-        s.push(' ');
-        match a {
-            Some(v) => s.push_str(&v.to_string()),
-            None => s.push('_'),
-        }
-    }
-    s.push(')');
-    s
-}
-
-/// `[name, arg…]` with `null` for unknown arguments.
-pub fn intention_json(domain: &Domain, i: &Intention) -> Json {
-    let mut items = vec![Json::String(domain.tasks[i.task.index()].name.to_string())];
-    items.extend(
-        i.args.iter().map(|a| a.as_ref().map_or(Json::Null, |v| serde_json::to_value(v).unwrap_or(Json::Null))),
-    );
-    Json::Array(items)
-}
-
-/// A tree in the planner's format: `[name, arg…]` for an action,
-/// `{"task": [...], "branch": LABEL, "children": [...]}` for a compound task.
-pub fn tree_json(domain: &Domain, t: &Tree) -> Json {
-    match t {
-        Tree::Action { task, .. } => intention_json(domain, task),
-        Tree::Task { task, branch, children, .. } => serde_json::json!({
-            "task": intention_json(domain, task),
-            "branch": branch,
-            "children": children.iter().map(|c| tree_json(domain, c)).collect::<Vec<_>>(),
-        }),
-    }
 }
 
 fn status_text(s: Status) -> &'static str {
@@ -91,23 +56,10 @@ impl View<'_> {
                 cover.iter().map(|&r| intention_text(self.domain, &e.table.node(r).intention)).collect();
             out.push_str(&format!("\ncover {}: {}\n", i + 1, roots.join(" ")));
             for &r in cover {
-                self.tree_text(&self.tree(r), 1, &mut out);
+                tree_text(self.domain, &self.tree(r), 1, &mut out);
             }
         }
         out
-    }
-
-    fn tree_text(&self, t: &Tree, depth: usize, out: &mut String) {
-        let pad = "  ".repeat(depth);
-        match t {
-            Tree::Action { task, at } => out.push_str(&format!("{pad}{} @{at}\n", intention_text(self.domain, task))),
-            Tree::Task { task, branch, start, end, children } => {
-                out.push_str(&format!("{pad}{} [{start},{end}) by {branch}\n", intention_text(self.domain, task)));
-                for c in children {
-                    self.tree_text(c, depth + 1, out);
-                }
-            }
-        }
     }
 
     /// The JSON document (the keys are part of htnc's interface).
@@ -153,32 +105,12 @@ impl View<'_> {
         for (i, cover) in self.explanation.covers.iter().enumerate() {
             out.push_str(&format!("  subgraph cluster_{} {{\n    label=\"cover {}\";\n", i + 1, i + 1));
             for &r in cover {
-                self.tree_dot(&self.tree(r), &mut next, &mut out);
+                tree_dot(self.domain, &self.tree(r), &mut next, &mut out);
             }
             out.push_str("  }\n");
         }
         out.push_str("}\n");
         out
-    }
-
-    fn tree_dot(&self, t: &Tree, next: &mut usize, out: &mut String) -> usize {
-        let id = *next;
-        *next += 1;
-        match t {
-            Tree::Action { task, at } => {
-                let label = format!("{} @{at}", intention_text(self.domain, task));
-                out.push_str(&format!("    n{id} [label={label:?}, shape=ellipse, style=solid];\n"));
-            }
-            Tree::Task { task, branch, start, end, children } => {
-                let label = format!("{}\\n[{start},{end}) {branch}", intention_text(self.domain, task));
-                out.push_str(&format!("    n{id} [label=\"{}\"];\n", label.replace('"', "\\\"")));
-                for c in children {
-                    let child = self.tree_dot(c, next, out);
-                    out.push_str(&format!("    n{id} -> n{child};\n"));
-                }
-            }
-        }
-        id
     }
 }
 

@@ -1,5 +1,7 @@
 //! The output stage: text, JSON and DOT renderings of compiled tables and results.
 
 pub mod explanation;
+pub mod plan;
 pub mod sexpr;
 pub mod tables;
+pub mod trees;

@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests: one per boundary, so a refactor touches one place.
 #![allow(dead_code)]
 
+pub mod roundtrip;
 pub mod validate;
 
 use std::path::{Path, PathBuf};
@@ -112,14 +113,37 @@ pub fn cover_set(d: &htnc::CompiledDomain, e: &htnc::explain::Explanation) -> st
             c.iter()
                 .map(|&r| {
                     let n = e.table.node(r);
-                    format!(
-                        "{} [{},{})",
-                        htnc::output::explanation::intention_text(&d.domain, &n.intention),
-                        n.start,
-                        n.end
-                    )
+                    format!("{} [{},{})", htnc::output::trees::intention_text(&d.domain, &n.intention), n.start, n.end)
                 })
                 .collect()
         })
         .collect()
+}
+
+/// A tree from its JSON form (as written by `plan` and `generate`); `at` counts actions.
+pub fn tree_from_json(d: &htnc::CompiledDomain, json: &serde_json::Value, at: &mut u32) -> htnc::tree::Tree {
+    use htnc::tree::{Intention, Tree};
+    let intention = |items: &serde_json::Value| {
+        let items = items.as_array().expect("[name, arg…]");
+        let name = htnc::ir::Symbol::intern(items[0].as_str().expect("name"));
+        let task = d.domain.task(name).unwrap_or_else(|| panic!("unknown task {name}"));
+        Intention {
+            task,
+            args: items[1..].iter().map(|a| Some(htnc::ir::Value::from_json(a).expect("value"))).collect(),
+        }
+    };
+    if json.is_array() {
+        *at += 1;
+        return Tree::Action { task: intention(json), at: *at - 1 };
+    }
+    let start = *at;
+    let children: Vec<Tree> =
+        json["children"].as_array().expect("children").iter().map(|c| tree_from_json(d, c, at)).collect();
+    Tree::Task {
+        task: intention(&json["task"]),
+        branch: json["branch"].as_str().expect("branch").to_string(),
+        start,
+        end: *at,
+        children,
+    }
 }

@@ -1,0 +1,77 @@
+//! Intentions and decomposition trees as text and JSON, for plans and explanations alike.
+
+use serde_json::Value as Json;
+
+use crate::ir::Domain;
+use crate::tree::{Intention, Tree};
+
+/// `(name arg …)` with `_` for unknown arguments.
+pub fn intention_text(domain: &Domain, i: &Intention) -> String {
+    let mut s = format!("({}", domain.tasks[i.task.index()].name);
+    for a in i.args.iter() {
+        s.push(' ');
+        match a {
+            Some(v) => s.push_str(&v.to_string()),
+            None => s.push('_'),
+        }
+    }
+    s.push(')');
+    s
+}
+
+/// `[name, arg…]` with `null` for unknown arguments.
+pub fn intention_json(domain: &Domain, i: &Intention) -> Json {
+    let mut items = vec![Json::String(domain.tasks[i.task.index()].name.to_string())];
+    items.extend(
+        i.args.iter().map(|a| a.as_ref().map_or(Json::Null, |v| serde_json::to_value(v).unwrap_or(Json::Null))),
+    );
+    Json::Array(items)
+}
+
+/// A tree in the planner's format: `[name, arg…]` for an action,
+/// `{"task": [...], "branch": LABEL, "children": [...]}` for a compound task.
+pub fn tree_json(domain: &Domain, t: &Tree) -> Json {
+    match t {
+        Tree::Action { task, .. } => intention_json(domain, task),
+        Tree::Task { task, branch, children, .. } => serde_json::json!({
+            "task": intention_json(domain, task),
+            "branch": branch,
+            "children": children.iter().map(|c| tree_json(domain, c)).collect::<Vec<_>>(),
+        }),
+    }
+}
+
+/// A tree as indented text, one node per line.
+pub fn tree_text(domain: &Domain, t: &Tree, depth: usize, out: &mut String) {
+    let pad = "  ".repeat(depth);
+    match t {
+        Tree::Action { task, at } => out.push_str(&format!("{pad}{} @{at}\n", intention_text(domain, task))),
+        Tree::Task { task, branch, start, end, children } => {
+            out.push_str(&format!("{pad}{} [{start},{end}) by {branch}\n", intention_text(domain, task)));
+            for c in children {
+                tree_text(domain, c, depth + 1, out);
+            }
+        }
+    }
+}
+
+/// DOT statements for a tree inside a cluster; returns the root's node id.
+pub fn tree_dot(domain: &Domain, t: &Tree, next: &mut usize, out: &mut String) -> usize {
+    let id = *next;
+    *next += 1;
+    match t {
+        Tree::Action { task, at } => {
+            let label = format!("{} @{at}", intention_text(domain, task));
+            out.push_str(&format!("    n{id} [label={label:?}, shape=ellipse, style=solid];\n"));
+        }
+        Tree::Task { task, branch, start, end, children } => {
+            let label = format!("{}\\n[{start},{end}) {branch}", intention_text(domain, task));
+            out.push_str(&format!("    n{id} [label=\"{}\"];\n", label.replace('"', "\\\"")));
+            for c in children {
+                let child = tree_dot(domain, c, next, out);
+                out.push_str(&format!("    n{id} -> n{child};\n"));
+            }
+        }
+    }
+    id
+}

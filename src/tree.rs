@@ -1,0 +1,38 @@
+//! Decomposition trees and intentions, shared by the planner and EXPLAIN.
+
+use crate::ir::{TaskId, Value};
+
+/// A task with arguments; an argument is `None` where EXPLAIN could not determine an
+/// ignorable (`?_x`) parameter. Planned tasks are always fully known.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Intention {
+    /// The task.
+    pub task: TaskId,
+    /// Its arguments.
+    pub args: Box<[Option<Value>]>,
+}
+
+/// A decomposition tree: a plan's, or an explanation's covering tree.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Tree {
+    /// An observed action.
+    Action {
+        /// The action.
+        task: Intention,
+        /// Its position.
+        at: u32,
+    },
+    /// A compound task.
+    Task {
+        /// The task.
+        task: Intention,
+        /// The branch that produced the children.
+        branch: String,
+        /// First covered observation.
+        start: u32,
+        /// One past the last (equal to `start` for an empty decomposition).
+        end: u32,
+        /// Children in order.
+        children: Vec<Tree>,
+    },
+}

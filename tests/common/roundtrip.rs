@@ -1,0 +1,106 @@
+//! The plan → explain round trip: EXPLAIN must recover what the planner did.
+
+use htnc::CompiledDomain;
+use htnc::explain::{Explanation, NodeId, Observations, Parsimony, Table, Tree};
+use htnc::ir::Network;
+use htnc::logic::State;
+use htnc::planner::{self, Options};
+
+/// Plans `tasks` from `init` (randomly with `seed`), explains the plan's actions, and checks
+/// that every planned top-level task is recovered with exactly the planner's tree. Returns
+/// false when there is no plan to check.
+pub fn round_trip(d: &CompiledDomain, init: &State, tasks: &Network, seed: Option<u64>) -> bool {
+    let options = Options { random: seed, ..Options::default() };
+    let outcome = planner::plan(&d.domain, init.clone(), tasks, &options).expect("plan");
+    let Some(plan) = outcome.plans.first() else { return false };
+    if plan.actions.is_empty() {
+        return false;
+    }
+    let obs = htnc::explain::observations::replay(
+        &d.domain,
+        &init.facts(&d.domain),
+        plan.actions.iter().map(|a| (d.domain.tasks[a.task.index()].name, a.args.clone(), None)).collect(),
+    )
+    .expect("the plan replays");
+    recovered(d, &obs, &plan.trees);
+    true
+}
+
+/// Checks that EXPLAIN recovers planned trees from the observations of their actions.
+pub fn recovered(d: &CompiledDomain, obs: &Observations, trees: &[Tree]) {
+    let e = explain(d, obs);
+    for tree in trees {
+        let Tree::Task { task, start, end, .. } = tree else { continue };
+        if start == end {
+            continue;
+        }
+        let node = e
+            .table
+            .find(task, *start, *end)
+            .unwrap_or_else(|| panic!("planned task {task:?} [{start},{end}) is not a singleton cover"));
+        assert!(derivable(d, &e.table, tree), "the planner's tree of {task:?} is not a covering tree EXPLAIN found");
+        if trees.len() == 1 {
+            let top = e.covers.iter().any(|c| c.as_slice() == [node]);
+            let under = e.covers.iter().any(|c| c.len() == 1 && reaches(&e.table, c[0], node));
+            assert!(top || under, "planned task {task:?} is neither a top-level cover nor under one");
+        }
+    }
+}
+
+fn explain(d: &CompiledDomain, obs: &Observations) -> Explanation {
+    let options = htnc::explain::Options { parsimony: Parsimony::TopLevel, max_covers: 100_000, ..Default::default() };
+    htnc::explain::explain(&d.domain, &d.causes, obs, &options).expect("explain")
+}
+
+/// Whether `to` is `from` or below it through any derivation.
+fn reaches(table: &Table, from: NodeId, to: NodeId) -> bool {
+    let mut seen = vec![false; table.nodes.len()];
+    let mut stack = vec![from];
+    while let Some(n) = stack.pop() {
+        if n == to {
+            return true;
+        }
+        if std::mem::replace(&mut seen[n as usize], true) {
+            continue;
+        }
+        for d in &table.node(n).derivations {
+            stack.extend(d.children.iter().copied());
+        }
+    }
+    false
+}
+
+/// Whether the table holds this exact tree: every node, branch, child and empty child.
+pub fn derivable(d: &CompiledDomain, table: &Table, tree: &Tree) -> bool {
+    match tree {
+        Tree::Action { task, at } => table.find(task, *at, at + 1).is_some(),
+        Tree::Task { task, branch, start, end, children } => {
+            let Some(node) = table.find(task, *start, *end) else { return false };
+            let kept: Vec<&Tree> = children.iter().filter(|c| !is_empty(c)).collect();
+            let empty: Vec<&Tree> = children.iter().filter(|c| is_empty(c)).collect();
+            table.node(node).derivations.iter().any(|der| {
+                let entry = &d.causes.entries[der.entry as usize];
+                d.domain.branch_label(entry.method, entry.branch) == *branch
+                    && der.children.len() == kept.len()
+                    && der.children.iter().zip(&kept).all(|(&c, k)| same(table, c, k) && derivable(d, table, k))
+                    && der.empty.len() == empty.len()
+                    && der.empty.iter().zip(entry.elided.iter()).zip(&empty).all(|((args, (_, template)), t)| match t {
+                        Tree::Task { task, .. } => task.task == template.task && &task.args == args,
+                        Tree::Action { .. } => false,
+                    })
+            })
+        }
+    }
+}
+
+fn is_empty(t: &Tree) -> bool {
+    matches!(t, Tree::Task { start, end, .. } if start == end)
+}
+
+fn same(table: &Table, node: NodeId, t: &Tree) -> bool {
+    let n = table.node(node);
+    match t {
+        Tree::Action { task, at } => n.intention == *task && n.start == *at && n.end == at + 1,
+        Tree::Task { task, start, end, .. } => n.intention == *task && n.start == *start && n.end == *end,
+    }
+}

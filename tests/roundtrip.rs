@@ -1,0 +1,84 @@
+//! Plan, then explain the plan: EXPLAIN inverts HTN planning on every bundled domain.
+
+mod common;
+
+use htnc::ir::{Fact, GroundTask, Network, TaskKind, TaskTemplate, Term, Value};
+use htnc::logic::State;
+use proptest::prelude::*;
+
+fn task(d: &htnc::CompiledDomain, name: &str, args: &[&str]) -> Network {
+    let id = d.domain.task(htnc::ir::Symbol::intern(name)).expect("task");
+    let args = args.iter().map(|a| Term::Const(Value::sym(a))).collect();
+    Network::Ordered(Box::new([Network::Task(TaskTemplate { task: id, args, span: Default::default() })]))
+}
+
+fn fact(pred: &str, args: &[&str]) -> Fact {
+    Fact { pred: htnc::ir::Symbol::intern(pred), args: args.iter().map(|a| Value::sym(a)).collect() }
+}
+
+#[test]
+fn every_compound_task_of_the_toy_domain() {
+    let d = common::domain("domains/toy.htn");
+    let init = State::new(&d.domain);
+    let mut checked = 0;
+    for t in &d.domain.tasks {
+        if matches!(t.kind, TaskKind::Compound(_)) {
+            assert!(common::roundtrip::round_trip(&d, &init, &task(&d, t.name.as_str(), &[]), None), "{}", t.name);
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 10);
+}
+
+/// A random blocks world: each block on the table or on the previous one of its stack.
+fn blocks_state() -> impl Strategy<Value = (Vec<&'static str>, Vec<Fact>)> {
+    (2usize..=5, prop::collection::vec(any::<bool>(), 5)).prop_map(|(n, stacked)| {
+        let names = ["a", "b", "c", "d", "e"];
+        let mut facts = vec![fact("handempty", &[])];
+        for i in 0..n {
+            if i > 0 && stacked[i] {
+                facts.push(fact("on", &[names[i], names[i - 1]]));
+            } else {
+                facts.push(fact("ontable", &[names[i]]));
+            }
+        }
+        (names[..n].to_vec(), facts)
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+
+    #[test]
+    fn random_blocks_problems((blocks, facts) in blocks_state(), x in 0usize..5, y in 0usize..6, kind in 0usize..3, seed in any::<u64>()) {
+        let d = common::domain("domains/blocks.htn");
+        let init = State::from_facts(&d.domain, &facts);
+        let b = blocks[x % blocks.len()];
+        let dest = if y >= blocks.len() { "table" } else { blocks[y] };
+        let goal = match kind {
+            0 if dest != b => task(&d, "move", &[b, dest]),
+            1 => task(&d, "move", &[b, "table"]),
+            _ => task(&d, "get-clear", &[b]),
+        };
+        common::roundtrip::round_trip(&d, &init, &goal, Some(seed));
+    }
+
+    #[test]
+    fn random_toy_tasks(which in 0usize..10, seed in any::<u64>()) {
+        let d = common::domain("domains/toy.htn");
+        let compound: Vec<&str> = d.domain.tasks.iter().filter(|t| matches!(t.kind, TaskKind::Compound(_))).map(|t| t.name.as_str()).collect();
+        let init = State::new(&d.domain);
+        prop_assert!(common::roundtrip::round_trip(&d, &init, &task(&d, compound[which], &[]), Some(seed)));
+    }
+}
+
+#[test]
+fn ground_tasks_are_comparable() {
+    // GroundTask equality is what the round trip relies on for leaves.
+    let d = common::domain("domains/blocks.htn");
+    let id = d.domain.task(htnc::ir::Symbol::intern("!pickup")).expect("task");
+    assert_eq!(
+        GroundTask { task: id, args: Box::new([Value::sym("a")]) },
+        GroundTask { task: id, args: Box::new([Value::sym("a")]) }
+    );
+}
