@@ -70,12 +70,13 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
     let mut domains = Vec::new();
     for (i, file) in files.iter().enumerate() {
         for d in &file.domains {
-            let facts: Vec<(Symbol, usize)> = problems
+            let mine: Vec<&ast::Problem> =
+                problems.iter().filter(|(_, p)| p.domain.text == d.name.text).map(|(_, p)| *p).collect();
+            let facts: Vec<(Symbol, usize)> = mine
                 .iter()
-                .filter(|(_, p)| p.domain.text == d.name.text)
-                .flat_map(|(_, p)| p.facts.iter().map(|f| (Symbol::intern(&f.name.text), f.args.len())))
+                .flat_map(|p| p.facts.iter().map(|f| (Symbol::intern(&f.name.text), f.args.len())))
                 .collect();
-            let checked = check::lower(d, hooks, &facts);
+            let checked = check::lower(d, hooks, (!mine.is_empty()).then_some(facts.as_slice()));
             diagnostics.extend(checked.diagnostics.into_iter().map(|e| (i, e.into())));
             if let Some(domain) = checked.domain {
                 let compiled = causes::compile(&domain);

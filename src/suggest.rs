@@ -1,12 +1,19 @@
 //! "Did you mean …?" suggestions for misspelt names.
 
-/// The candidate closest to `name`, if it is close enough to be a plausible typo.
+/// The candidate closest to `name`, if it is close enough to be a plausible typo: a few
+/// insertions, deletions, substitutions or swaps, fewer for short names.
 pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    let mut best: Option<(f64, &str)> = None;
+    let len = name.chars().count();
+    let allowed = match len {
+        0..=4 => 1,
+        5..=8 => 2,
+        _ => 3,
+    };
+    let mut best: Option<(usize, &str)> = None;
     for candidate in candidates {
-        let score = strsim::jaro_winkler(name, candidate);
-        if score > 0.8 && best.is_none_or(|(b, _)| score > b) {
-            best = Some((score, candidate));
+        let d = strsim::osa_distance(name, candidate);
+        if d > 0 && d <= allowed && best.is_none_or(|(b, _)| d < b) {
+            best = Some((d, candidate));
         }
     }
     best.map(|(_, c)| c)

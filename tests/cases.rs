@@ -46,6 +46,7 @@ fn every_check_has_a_broken_case() {
         "htnc::check::hook_arity",
         "htnc::check::empty_domain",
         "htnc::check::undefined_predicate",
+        "htnc::check::state_predicates",
         "htnc::check::unknown_domain",
         "htnc::check::not_ground",
         "htnc::causes::unfixed_parameter",

@@ -29,7 +29,14 @@ fn every_domain_and_example_problem_checks_clean() {
     }
     let run = common::htnc(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(run.code, 0, "{}", run.stderr);
-    assert_eq!(run.stderr, "", "warnings on bundled files");
+    // Notes (advice) are allowed, warnings are not.
+    let loaded = common::load(&args[1..].iter().map(|a| common::root().join(a)).collect::<Vec<_>>());
+    let loud: Vec<_> = loaded
+        .diagnostics
+        .iter()
+        .filter(|(_, d)| miette::Diagnostic::severity(d) != Some(miette::Severity::Advice))
+        .collect();
+    assert!(loud.is_empty(), "warnings on bundled files:\n{}", run.stderr);
 }
 
 #[test]

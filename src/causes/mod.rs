@@ -180,7 +180,10 @@ pub fn compile(domain: &Domain) -> Compiled {
                 diagnostics.push(CausesError::TooManyOrders { limit: MAX_ORDERS, span: branch.span });
             }
             let info = analysis::branch_params(method, branch, &may_be_unknown);
-            for &v in &info.missing {
+            // A branch without subtasks yields no entry: EXPLAIN only ever checks it as an
+            // empty decomposition, with the parameters its caller already knows.
+            let explained = !orders.iter().all(|o| o.is_empty());
+            for &v in info.missing.iter().filter(|_| explained) {
                 diagnostics.push(CausesError::UnfixedParameter {
                     task: domain.tasks[method.task.index()].name.to_string(),
                     param: method.vars.names[v.0 as usize].to_string(),

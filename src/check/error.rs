@@ -153,6 +153,24 @@ pub enum CheckError {
         #[help]
         help: String,
     },
+    /// Predicates only an initial state can supply (a note when no problem is checked).
+    #[error("{count} predicate(s) must come from initial states: {names}")]
+    #[diagnostic(
+        code(htnc::check::state_predicates),
+        severity(Advice),
+        help(
+            "no effect or axiom produces them; check a problem file together with the domain to verify that its facts do"
+        )
+    )]
+    StatePredicates {
+        /// How many.
+        count: usize,
+        /// `name/arity` list.
+        names: String,
+        /// The domain's name.
+        #[label("in this domain")]
+        span: Span,
+    },
     /// A problem for a domain that is not among the files checked.
     #[error("problem `{problem}` is for domain `{name}`, which is not given")]
     #[diagnostic(code(htnc::check::unknown_domain))]
@@ -196,6 +214,6 @@ pub enum CheckError {
 impl CheckError {
     /// True for diagnostics that do not stop compilation.
     pub fn is_warning(&self) -> bool {
-        matches!(self, CheckError::UndefinedPredicate { .. })
+        matches!(self, CheckError::UndefinedPredicate { .. } | CheckError::StatePredicates { .. })
     }
 }

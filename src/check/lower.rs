@@ -13,8 +13,9 @@ use crate::suggest::closest;
 use crate::syntax::ast;
 
 /// Checks a domain and lowers it to IR. `facts` are the (predicate, arity) pairs of the
-/// initial states checked alongside it, for the "can never hold" warning.
-pub fn lower(domain: &ast::Domain, hooks: &Hooks, facts: &[(Symbol, usize)]) -> Checked {
+/// initial states checked alongside it, for the "can never hold" warning; `None` when no
+/// problem is checked with the domain, so that initial states are unknown.
+pub fn lower(domain: &ast::Domain, hooks: &Hooks, facts: Option<&[(Symbol, usize)]>) -> Checked {
     let mut cx = Lowerer::new(hooks);
     if domain.written_items == 0 {
         cx.errors.push(CheckError::EmptyDomain { name: domain.name.text.clone(), span: domain.span });
@@ -27,11 +28,11 @@ pub fn lower(domain: &ast::Domain, hooks: &Hooks, facts: &[(Symbol, usize)]) -> 
             ast::Item::Axiom(a) => cx.lower_axiom(a),
         }
     }
-    for &(name, arity) in facts {
+    for &(name, arity) in facts.unwrap_or_default() {
         let p = cx.pred(name, arity, Span::default());
         cx.produced[p.index()] = true;
     }
-    cx.warn_unproduced();
+    cx.warn_unproduced(facts.is_some(), domain);
     cx.errors.sort_by_key(first_offset);
     let failed = cx.errors.iter().any(|e| !e.is_warning());
     let diagnostics = std::mem::take(&mut cx.errors);
@@ -580,14 +581,16 @@ impl<'a> Lowerer<'a> {
         self.axioms.push(ir::Axiom { pred, head, vars: scope.vars, branches, span: a.span });
     }
 
-    fn warn_unproduced(&mut self) {
+    /// With initial states known, every predicate nothing produces is a warning. Without them,
+    /// only likely misspellings of produced predicates are; the rest are listed in one note,
+    /// since they may well come from the initial states.
+    fn warn_unproduced(&mut self, states_known: bool, domain: &ast::Domain) {
+        let mut from_states = Vec::new();
         for (i, p) in self.predicates.iter().enumerate() {
             if self.produced[i] {
                 continue;
             }
-            let Some(span) = self.used_at[i] else {
-                continue;
-            };
+            let Some(span) = self.used_at[i] else { continue };
             let similar = self
                 .predicates
                 .iter()
@@ -596,13 +599,24 @@ impl<'a> Lowerer<'a> {
                 .map(|(_, q)| q.name.as_str());
             let help = match closest(p.name.as_str(), similar) {
                 Some(s) => format!("did you mean `{s}`?"),
-                None => "if the initial state supplies it, check a problem file together with the domain".to_string(),
+                None if !states_known => {
+                    from_states.push(format!("{}/{}", p.name, p.arity));
+                    continue;
+                }
+                None => "no problem checked with this domain states it; add it to the initial facts, or produce it by an effect or axiom".to_string(),
             };
             self.errors.push(CheckError::UndefinedPredicate {
                 name: p.name.as_str().to_string(),
                 arity: p.arity,
                 span,
                 help,
+            });
+        }
+        if !from_states.is_empty() {
+            self.errors.push(CheckError::StatePredicates {
+                count: from_states.len(),
+                names: from_states.join(" "),
+                span: domain.name.span,
             });
         }
     }

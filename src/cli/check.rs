@@ -16,7 +16,7 @@ pub struct Check {
 impl Check {
     pub fn run(self) -> Result<ExitCode, CliError> {
         let loaded = common::load(&self.files)?;
-        if common::report(&loaded) {
+        if common::report(&loaded, true) {
             let errors = loaded.diagnostics.iter().filter(|(_, d)| !d.is_warning()).count();
             eprintln!("{errors} error{} found", if errors == 1 { "" } else { "s" });
             return Ok(ExitCode::from(1));

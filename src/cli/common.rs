@@ -35,15 +35,17 @@ pub fn style() -> Style {
     if std::io::stderr().is_terminal() { Style { fancy: true, width: 100 } } else { Style::PLAIN }
 }
 
-/// Prints every diagnostic to stderr; returns whether any was an error.
-pub fn report(loaded: &Loaded) -> bool {
+/// Prints the diagnostics to stderr (notes only when `notes`); returns whether any was an
+/// error.
+pub fn report(loaded: &Loaded, notes: bool) -> bool {
     let style = style();
     for (i, d) in &loaded.diagnostics {
-        eprint!("{}", render(d, &loaded.sources[*i], style));
+        if notes || miette::Diagnostic::severity(d) != Some(miette::Severity::Advice) {
+            eprint!("{}", render(d, &loaded.sources[*i], style));
+        }
     }
     loaded.has_errors()
 }
-
 /// Pretty JSON with a final newline.
 pub fn json(value: &impl serde::Serialize) -> String {
     let mut s = serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));

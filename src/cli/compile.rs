@@ -38,7 +38,7 @@ impl Compile {
             ));
         }
         let loaded = common::load(std::slice::from_ref(&self.domain))?;
-        if common::report(&loaded) {
+        if common::report(&loaded, false) {
             return Ok(ExitCode::from(1));
         }
         let Some(d) = loaded.domains.first() else {

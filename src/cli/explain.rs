@@ -71,7 +71,7 @@ impl Explain {
     pub fn run(self) -> Result<ExitCode, CliError> {
         let timeout = super::plan::seconds(self.timeout)?;
         let loaded = common::load(std::slice::from_ref(&self.domain))?;
-        if common::report(&loaded) {
+        if common::report(&loaded, false) {
             return Ok(ExitCode::from(1));
         }
         let Some(d) = loaded.domains.first() else {

@@ -32,7 +32,7 @@ pub struct Generate {
 impl Generate {
     pub fn run(self) -> Result<ExitCode, CliError> {
         let loaded = common::load(&[self.domain.clone(), self.problems.clone()])?;
-        if common::report(&loaded) {
+        if common::report(&loaded, false) {
             return Ok(ExitCode::from(1));
         }
         let Some(d) = loaded.domains.first() else {

@@ -61,7 +61,7 @@ impl Plan {
             return Err(CliError::Usage("--all needs at least 1".to_string()));
         }
         let loaded = common::load(&[self.domain.clone(), self.problem.clone()])?;
-        if common::report(&loaded) {
+        if common::report(&loaded, false) {
             return Ok(ExitCode::from(1));
         }
         let from_file: Vec<_> = loaded.problems.iter().filter(|p| p.source == 1).collect();

@@ -147,3 +147,34 @@ pub fn tree_from_json(d: &htnc::CompiledDomain, json: &serde_json::Value, at: &m
         children,
     }
 }
+
+/// The Monroe corpus: the common state and the first `limit` sessions, or `None` (skipped).
+pub fn monroe(limit: usize) -> Option<(Vec<serde_json::Value>, Vec<serde_json::Value>)> {
+    use std::io::BufRead;
+    let dir = corpora("monroe")?;
+    let common: Vec<serde_json::Value> =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("common-state.json")).expect("common state"))
+            .expect("JSON");
+    let file = std::fs::File::open(dir.join("monroe-shop3.jsonl")).expect("corpus");
+    let sessions = std::io::BufReader::new(file)
+        .lines()
+        .take(limit)
+        .map(|l| serde_json::from_str(&l.expect("line")).expect("JSON line"))
+        .collect();
+    Some((common, sessions))
+}
+
+/// A session's start state as facts: its own `init` followed by the common state.
+pub fn monroe_facts(common: &[serde_json::Value], session: &serde_json::Value) -> Vec<htnc::ir::Fact> {
+    let init = session["init"].as_array().expect("init");
+    init.iter()
+        .chain(common)
+        .map(|f| {
+            let items = f.as_array().expect("fact");
+            htnc::ir::Fact {
+                pred: htnc::ir::Symbol::intern(items[0].as_str().expect("predicate")),
+                args: items[1..].iter().map(|a| htnc::ir::Value::from_json(a).expect("value")).collect(),
+            }
+        })
+        .collect()
+}

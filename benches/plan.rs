@@ -1,0 +1,76 @@
+//! Planner speed: the bundled blocks problem and, when the corpus is present, Monroe goals.
+
+use std::io::BufRead;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use htnc::ir::{Fact, Network, Symbol, TaskTemplate, Term, Value};
+use htnc::logic::State;
+use htnc::planner::{Options, plan};
+use htnc::{Hooks, Source};
+
+fn compiled(path: &str, extra: &[&str]) -> htnc::Loaded {
+    let mut sources = vec![Source::read(std::path::Path::new(path)).expect("domain")];
+    sources.extend(extra.iter().map(|p| Source::read(std::path::Path::new(p)).expect("problem")));
+    let loaded = htnc::load(sources, &Hooks::builtin());
+    assert!(!loaded.has_errors());
+    loaded
+}
+
+fn facts(items: &[serde_json::Value]) -> Vec<Fact> {
+    items
+        .iter()
+        .map(|f| {
+            let f = f.as_array().expect("fact");
+            Fact {
+                pred: Symbol::intern(f[0].as_str().expect("pred")),
+                args: f[1..].iter().map(|a| Value::from_json(a).expect("value")).collect(),
+            }
+        })
+        .collect()
+}
+
+fn bench(c: &mut Criterion) {
+    let blocks = compiled("domains/blocks.htn", &["examples/blocks-problem.htn"]);
+    let d = &blocks.domains[0].domain;
+    let p = &blocks.problems[0].problem;
+    c.bench_function("plan/blocks-tower", |b| {
+        b.iter(|| plan(d, State::from_facts(d, &p.facts), &p.tasks, &Options::default()).expect("plan"))
+    });
+
+    let dir = std::env::var_os("HTNC_CORPORA")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| "../shared/corpora".into())
+        .join("monroe");
+    if !dir.is_dir() {
+        eprintln!("NOTICE: Monroe corpus not found at {}; skipping plan/monroe-100", dir.display());
+        return;
+    }
+    let monroe = compiled("domains/monroe.htn", &[]);
+    let d = &monroe.domains[0].domain;
+    let common: Vec<serde_json::Value> =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("common-state.json")).expect("read")).expect("JSON");
+    let file = std::fs::File::open(dir.join("monroe-shop3.jsonl")).expect("corpus");
+    let problems: Vec<(Vec<Fact>, Network)> = std::io::BufReader::new(file)
+        .lines()
+        .take(100)
+        .map(|l| {
+            let s: serde_json::Value = serde_json::from_str(&l.expect("line")).expect("JSON");
+            let init: Vec<serde_json::Value> =
+                s["init"].as_array().expect("init").iter().chain(&common).cloned().collect();
+            let g = s["goal"].as_array().expect("goal");
+            let task = d.task(Symbol::intern(g[0].as_str().expect("name"))).expect("task");
+            let args = g[1..].iter().map(|a| Term::Const(Value::from_json(a).expect("value"))).collect();
+            (facts(&init), Network::Task(TaskTemplate { task, args, span: Default::default() }))
+        })
+        .collect();
+    c.bench_function("plan/monroe-100-goals", |b| {
+        b.iter(|| {
+            for (init, goal) in &problems {
+                plan(d, State::from_facts(d, init), goal, &Options::default()).expect("plan");
+            }
+        })
+    });
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
