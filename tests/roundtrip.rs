@@ -82,3 +82,22 @@ fn ground_tasks_are_comparable() {
         GroundTask { task: id, args: Box::new([Value::sym("a")]) }
     );
 }
+
+#[test]
+fn monroe_goals_with_random_choices() {
+    let loaded =
+        common::load(&[common::root().join("domains/monroe.htn"), common::root().join("examples/monroe-problems.htn")]);
+    assert!(!loaded.has_errors(), "{}", common::rendered(&loaded));
+    let d = &loaded.domains[0];
+    assert_eq!(loaded.problems.len(), 11);
+    for p in &loaded.problems {
+        for seed in 0..8 {
+            let init = State::from_facts(&d.domain, &p.problem.facts);
+            assert!(
+                common::roundtrip::round_trip(d, &init, &p.problem.tasks, Some(seed)),
+                "{}: no plan",
+                p.problem.name
+            );
+        }
+    }
+}

@@ -52,3 +52,15 @@ pub fn json(value: &impl serde::Serialize) -> String {
     s.push('\n');
     s
 }
+
+/// Writes command output to stdout. A closed pipe (`htnc … | head`) ends output quietly.
+pub fn print(out: &str) -> Result<(), CliError> {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    match stdout.write_all(out.as_bytes()).and_then(|()| stdout.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(CliError::Io { path: "standard output".to_string(), source: e })
+        }
+        _ => Ok(()),
+    }
+}

@@ -50,7 +50,7 @@ impl Compile {
             (Emit::Planner, _) => tables::planner_text(&d.domain),
             (Emit::Causes, _) => tables::causes_text(&d.domain, &d.causes),
         };
-        print!("{out}");
+        common::print(&out)?;
         Ok(ExitCode::SUCCESS)
     }
 }

@@ -102,7 +102,7 @@ impl Explain {
             Format::Json => common::json(&view.json()),
             Format::Dot => view.dot(),
         };
-        print!("{out}");
+        common::print(&out)?;
         Ok(ExitCode::SUCCESS)
     }
 }

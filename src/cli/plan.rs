@@ -103,7 +103,7 @@ impl Plan {
             Format::Json => common::json(&view.json()),
             Format::Dot => view.dot(),
         };
-        print!("{out}");
+        common::print(&out)?;
         Ok(if outcome.plans.is_empty() { ExitCode::from(1) } else { ExitCode::SUCCESS })
     }
 }

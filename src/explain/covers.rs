@@ -112,6 +112,19 @@ impl Graph {
         (s.count > 0).then(|| (s.best[o.index()], s.best_count[o.index()]))
     }
 
+    /// Whether this sequence of roots is a top-level cover.
+    pub fn contains(&self, cover: &[NodeId]) -> bool {
+        let mut state = 0u32;
+        for root in cover {
+            let Some(s) = self.states.get(state as usize) else { return false };
+            match s.next.iter().find(|(r, _)| r == root) {
+                Some(&(_, t)) => state = t,
+                None => return false,
+            }
+        }
+        self.states.get(state as usize).is_some_and(|s| s.pos == self.n) && (!cover.is_empty() || self.n == 0)
+    }
+
     /// Covers in order, lazily: all top-level ones, or those optimal for an objective.
     pub fn covers<'g>(&'g self, table: &'g Table, objective: Option<Objective>) -> CoverIter<'g> {
         let stack = if self.count() > 0 { vec![(0, 0)] } else { Vec::new() };

@@ -10,32 +10,78 @@ use crate::ir::{Domain, TaskKind};
 use crate::logic::{Env, Evaluator, State, Stop};
 use crate::tree::{Intention, Tree};
 
-/// The covering tree of a node.
+/// The covering tree of a node. Arguments a node leaves unknown are filled in from its
+/// ancestors where their bindings determine them: a parent that knows `?crew` tells the child
+/// it passed `?crew` to.
 pub fn tree(domain: &Domain, causes: &Causes, obs: &Observations, table: &Table, node: NodeId) -> Tree {
+    subtree(domain, causes, obs, table, node, table.node(node).intention.clone())
+}
+
+fn subtree(domain: &Domain, causes: &Causes, obs: &Observations, table: &Table, node: NodeId, task: Intention) -> Tree {
     let n = table.node(node);
     let Some(d) = n.derivations.first() else {
-        return Tree::Action { task: n.intention.clone(), at: n.start };
+        return Tree::Action { task, at: n.start };
     };
     let entry = &causes.entries[d.entry as usize];
+    let known = refine(domain, entry, &task, d.children.iter().map(|&c| &table.node(c).intention), &d.empty);
+    let mut known = known.into_iter();
     let mut children = Vec::with_capacity(d.children.len() + d.empty.len());
-    let mut elided = entry.elided.iter().zip(d.empty.iter()).peekable();
+    let mut elided = entry.elided.iter().peekable();
+    let mut kept = known.by_ref().take(d.children.len()).collect::<Vec<_>>().into_iter();
+    let mut empties = known;
     for i in 0..=d.children.len() {
         let at = d.children.get(i).map_or(n.end, |&c| table.node(c).start);
-        while let Some(((_, template), args)) = elided.next_if(|((before, _), _)| *before == i) {
-            let task = Intention { task: template.task, args: args.clone() };
-            children.push(empty_tree(domain, &obs.states[at as usize], task, at, 0));
+        while elided.next_if(|(before, _)| *before == i).is_some() {
+            let child = empties.next().expect("one intention per elided child");
+            children.push(empty_tree(domain, &obs.states[at as usize], child, at, 0));
         }
         if let Some(&c) = d.children.get(i) {
-            children.push(tree(domain, causes, obs, table, c));
+            children.push(subtree(domain, causes, obs, table, c, kept.next().expect("one intention per child")));
         }
     }
-    Tree::Task {
-        task: n.intention.clone(),
-        branch: domain.branch_label(entry.method, entry.branch),
-        start: n.start,
-        end: n.end,
-        children,
+    Tree::Task { task, branch: domain.branch_label(entry.method, entry.branch), start: n.start, end: n.end, children }
+}
+
+/// The intentions of a derivation's kept children, then of its elided ones, with unknown
+/// arguments filled in by unifying the method's head with the (refined) parent and its
+/// subtask templates with the children.
+fn refine<'a>(
+    domain: &Domain,
+    entry: &crate::causes::CauseEntry,
+    parent: &Intention,
+    kept: impl Iterator<Item = &'a Intention>,
+    empty: &[super::table::Args],
+) -> Vec<Intention> {
+    let method = &domain.methods[entry.method.index()];
+    let state = State::new(domain);
+    let eval = Evaluator::new(domain, &state);
+    let mut env = Env::new();
+    let base = env.push_frame(method.vars.len());
+    let bind = |terms: &[crate::ir::Term], args: &[Option<crate::ir::Value>], env: &mut Env| {
+        for (t, a) in terms.iter().zip(args) {
+            if let Some(v) = a {
+                // A failed unification leaves the argument as the table has it.
+                let _ = eval.unify_with(env, t, base, v);
+            }
+        }
+    };
+    bind(&method.head, &parent.args, &mut env);
+    let kept: Vec<&Intention> = kept.collect();
+    for (template, child) in entry.children.iter().zip(&kept) {
+        bind(&template.args, &child.args, &mut env);
     }
+    let fill = |template: &crate::ir::TaskTemplate, args: &[Option<crate::ir::Value>], env: &Env| Intention {
+        task: template.task,
+        args: template
+            .args
+            .iter()
+            .zip(args)
+            .map(|(t, a)| a.clone().or_else(|| eval.try_value(env, t, base).ok().flatten()))
+            .collect(),
+    };
+    let mut out: Vec<Intention> = entry.children.iter().zip(&kept).map(|(t, c)| fill(t, &c.args, &env)).collect();
+    out.extend(entry.elided.iter().zip(empty).map(|((_, t), a)| fill(t, a, &env)));
+    out
 }
 
 /// The empty decomposition of a nullable task in a state: the first method whose first

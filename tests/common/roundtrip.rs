@@ -1,7 +1,7 @@
 //! The plan → explain round trip: EXPLAIN must recover what the planner did.
 
 use htnc::CompiledDomain;
-use htnc::explain::{Explanation, NodeId, Observations, Parsimony, Table, Tree};
+use htnc::explain::{Explanation, Intention, NodeId, Observations, Parsimony, Table, Tree};
 use htnc::ir::Network;
 use htnc::logic::State;
 use htnc::planner::{self, Options};
@@ -34,21 +34,23 @@ pub fn recovered(d: &CompiledDomain, obs: &Observations, trees: &[Tree]) {
         if start == end {
             continue;
         }
-        let node = e
-            .table
-            .find(task, *start, *end)
+        let node = find(&e.table, task, *start, *end)
             .unwrap_or_else(|| panic!("planned task {task:?} [{start},{end}) is not a singleton cover"));
         assert!(derivable(d, &e.table, tree), "the planner's tree of {task:?} is not a covering tree EXPLAIN found");
         if trees.len() == 1 {
-            let top = e.covers.iter().any(|c| c.as_slice() == [node]);
-            let under = e.covers.iter().any(|c| c.len() == 1 && reaches(&e.table, c[0], node));
+            let graph = e.graph.as_ref().expect("complete explanation");
+            let top = graph.contains(&[node]);
+            let n = obs.len() as u32;
+            let under = e.table.by_start[0]
+                .iter()
+                .any(|&r| e.table.node(r).end == n && graph.contains(&[r]) && reaches(&e.table, r, node));
             assert!(top || under, "planned task {task:?} is neither a top-level cover nor under one");
         }
     }
 }
 
 fn explain(d: &CompiledDomain, obs: &Observations) -> Explanation {
-    let options = htnc::explain::Options { parsimony: Parsimony::TopLevel, max_covers: 100_000, ..Default::default() };
+    let options = htnc::explain::Options { parsimony: Parsimony::MinCardinality, max_covers: 10, ..Default::default() };
     htnc::explain::explain(&d.domain, &d.causes, obs, &options).expect("explain")
 }
 
@@ -75,7 +77,7 @@ pub fn derivable(d: &CompiledDomain, table: &Table, tree: &Tree) -> bool {
     match tree {
         Tree::Action { task, at } => table.find(task, *at, at + 1).is_some(),
         Tree::Task { task, branch, start, end, children } => {
-            let Some(node) = table.find(task, *start, *end) else { return false };
+            let Some(node) = find(table, task, *start, *end) else { return false };
             let kept: Vec<&Tree> = children.iter().filter(|c| !is_empty(c)).collect();
             let empty: Vec<&Tree> = children.iter().filter(|c| is_empty(c)).collect();
             table.node(node).derivations.iter().any(|der| {
@@ -85,12 +87,25 @@ pub fn derivable(d: &CompiledDomain, table: &Table, tree: &Tree) -> bool {
                     && der.children.iter().zip(&kept).all(|(&c, k)| same(table, c, k) && derivable(d, table, k))
                     && der.empty.len() == empty.len()
                     && der.empty.iter().zip(entry.elided.iter()).zip(&empty).all(|((args, (_, template)), t)| match t {
-                        Tree::Task { task, .. } => task.task == template.task && &task.args == args,
+                        Tree::Task { task, .. } => agrees(&Intention { task: template.task, args: args.clone() }, task),
                         Tree::Action { .. } => false,
                     })
             })
         }
     }
+}
+
+/// The node over this span whose intention agrees with `task` (an argument EXPLAIN left
+/// unknown agrees with any value).
+fn find(table: &Table, task: &Intention, start: u32, end: u32) -> Option<NodeId> {
+    table.by_start[start as usize].iter().copied().find(|&n| {
+        let node = table.node(n);
+        node.end == end && agrees(&node.intention, task)
+    })
+}
+
+fn agrees(found: &Intention, planned: &Intention) -> bool {
+    found.task == planned.task && found.args.iter().zip(planned.args.iter()).all(|(f, p)| f.is_none() || f == p)
 }
 
 fn is_empty(t: &Tree) -> bool {
@@ -100,7 +115,7 @@ fn is_empty(t: &Tree) -> bool {
 fn same(table: &Table, node: NodeId, t: &Tree) -> bool {
     let n = table.node(node);
     match t {
-        Tree::Action { task, at } => n.intention == *task && n.start == *at && n.end == at + 1,
-        Tree::Task { task, start, end, .. } => n.intention == *task && n.start == *start && n.end == *end,
+        Tree::Action { task, at } => agrees(&n.intention, task) && n.start == *at && n.end == at + 1,
+        Tree::Task { task, start, end, .. } => agrees(&n.intention, task) && n.start == *start && n.end == *end,
     }
 }
