@@ -4,6 +4,7 @@ pub mod builtins;
 pub mod causes;
 pub mod check;
 pub mod diagnostics;
+pub mod eval;
 pub mod explain;
 pub mod hooks;
 pub mod ir;

@@ -42,3 +42,53 @@ fn the_first_100_goals_plan_and_their_actions_replay() {
         }
     }
 }
+
+fn corpus_paths() -> Option<(std::path::PathBuf, std::path::PathBuf)> {
+    let dir = common::corpora("monroe")?;
+    Some((dir.join("monroe-shop3.jsonl"), dir.join("common-state.json")))
+}
+
+#[test]
+fn eval_on_the_first_300_sessions() {
+    let Some((corpus, common_state)) = corpus_paths() else { return };
+    let d = common::domain("domains/monroe.htn");
+    let sessions = htnc::eval::read_corpus(&corpus, Some(300)).expect("corpus");
+    let facts = htnc::eval::read_facts(&common_state).expect("common state");
+    let options = htnc::eval::EvalOptions { timeout: Some(std::time::Duration::from_secs(10)), jobs: 0 };
+    let outcomes = htnc::eval::evaluate(&d.domain, &d.causes, &facts, &sessions, &options, &|| {});
+    assert_eq!(outcomes.len(), 300);
+    for o in &outcomes {
+        assert_eq!(o.status, htnc::eval::Status::Complete, "{}", o.id);
+        if o.sequential == Some(true) {
+            assert!(o.truth_in_top_level, "{}: the truth of a sequential session is not a top-level cover", o.id);
+        }
+    }
+}
+
+#[test]
+fn eval_report_of_the_first_50_sessions() {
+    let Some((corpus, common_state)) = corpus_paths() else { return };
+    let out = std::env::temp_dir().join(format!("htnc-eval-50-{}.json", std::process::id()));
+    let run = common::htnc(&[
+        "eval",
+        "domains/monroe.htn",
+        corpus.to_str().expect("path"),
+        "--common-state",
+        common_state.to_str().expect("path"),
+        "--limit",
+        "50",
+        "--timeout-per-session",
+        "10",
+        "-o",
+        out.to_str().expect("path"),
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let mut report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&out).expect("report")).expect("JSON");
+    std::fs::remove_file(&out).ok();
+    // Timing and memory vary from run to run; the counts must not.
+    for key in ["seconds_per_session", "wall_seconds", "peak_memory_bytes"] {
+        report.as_object_mut().expect("object").remove(key);
+    }
+    insta::assert_json_snapshot!("eval_first_50", report);
+}

@@ -101,3 +101,57 @@ fn monroe_goals_with_random_choices() {
         }
     }
 }
+
+#[test]
+fn generated_monroe_sessions_are_recognised() {
+    let dir = std::env::temp_dir().join(format!("htnc-monroe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let corpus = dir.join("corpus.jsonl");
+    let run = common::htnc(&[
+        "generate",
+        "domains/monroe.htn",
+        "examples/monroe-problems.htn",
+        "--count",
+        "60",
+        "--seed",
+        "11",
+        "-o",
+        corpus.to_str().expect("path"),
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let report = dir.join("report.json");
+    let sessions = dir.join("sessions.jsonl");
+    let run = common::htnc(&[
+        "eval",
+        "domains/monroe.htn",
+        corpus.to_str().expect("path"),
+        "--timeout-per-session",
+        "30",
+        "-o",
+        report.to_str().expect("path"),
+        "--sessions-out",
+        sessions.to_str().expect("path"),
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON");
+    assert_eq!(report["sessions"], 60);
+    assert_eq!(report["completed"], 60, "{report}");
+    assert_eq!(report["truth_in_top_level"]["count"], 60, "{report}");
+    let lines = std::fs::read_to_string(&sessions).expect("sessions");
+    for line in lines.lines() {
+        let s: serde_json::Value = serde_json::from_str(line).expect("JSON line");
+        for key in [
+            "id",
+            "status",
+            "top_level",
+            "min_cardinality",
+            "truth_in_top_level",
+            "truth_in_min_cardinality",
+            "seconds",
+        ] {
+            assert!(s.get(key).is_some(), "missing {key} in {line}");
+        }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -3,6 +3,7 @@
 mod check;
 mod common;
 mod compile;
+mod eval;
 mod explain;
 mod generate;
 mod hooks;
@@ -26,6 +27,8 @@ enum Command {
     Check(check::Check),
     /// Compile a domain and dump its planner or CAUSES table.
     Compile(compile::Compile),
+    /// Explain every session of a plan corpus and score it against its goal.
+    Eval(eval::Eval),
     /// Explain observed actions: top-level covers pruned by parsimony.
     Explain(explain::Explain),
     /// Plan a problem (SHOP2 semantics).
@@ -58,6 +61,7 @@ impl Cli {
         match self.command {
             Command::Check(c) => c.run(),
             Command::Compile(c) => c.run(),
+            Command::Eval(c) => c.run(),
             Command::Explain(c) => c.run(),
             Command::Plan(c) => c.run(),
             Command::Generate(c) => c.run(),

@@ -1,0 +1,199 @@
+//! Plan recognition at corpus scale: explain every session of a corpus and score the result
+//! against its ground-truth goal.
+
+mod corpus;
+mod report;
+
+use std::time::{Duration, Instant};
+
+use rayon::prelude::*;
+
+pub use corpus::{CorpusError, Session, read_corpus, read_facts};
+pub use report::{Histogram, Report, TimeStats, peak_memory};
+
+use crate::causes::Causes;
+use crate::explain::{self, Options, Parsimony};
+use crate::ir::{Domain, Fact};
+use crate::tree::Intention;
+
+/// How one session ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Status {
+    /// Explained completely.
+    Complete,
+    /// Hit the per-session time limit.
+    TimedOut,
+    /// Could not be explained (see the reason).
+    Error,
+}
+
+/// Why the ground truth is not among the top-level covers.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Miss {
+    /// Actions of sibling subtasks interleave (the covering model needs contiguous spans).
+    Interleaved,
+    /// A method's precondition held only in an earlier state than the one before its first
+    /// action (the session is not `sequential`).
+    NotSequential,
+    /// An action is not applicable in the replayed state.
+    NotApplicable,
+    /// The goal is not a task of the domain, or has the wrong arity.
+    UnknownGoal,
+    /// The session hit its time limit.
+    TimedOut,
+    /// The goal covers the actions, but a cover of which it is part has a cause: it is
+    /// mid-level.
+    MidLevel,
+    /// No covering tree of the goal has these actions as its leaves (a gap in the domain or
+    /// the compilation, for a `sequential` session).
+    NoCover,
+    /// Evaluating a condition failed.
+    EvalFailed,
+}
+
+/// The result of one session.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Outcome {
+    /// The session's id.
+    pub id: String,
+    /// How it ended.
+    pub status: Status,
+    /// Number of observed actions.
+    pub actions: usize,
+    /// Exact number of top-level covers (complete sessions).
+    pub top_level: Option<u128>,
+    /// Exact number of minimum-cardinality covers (complete sessions).
+    pub min_cardinality: Option<u128>,
+    /// The ground-truth goal is a top-level cover.
+    pub truth_in_top_level: bool,
+    /// The ground-truth goal is a minimum-cardinality cover.
+    pub truth_in_min_cardinality: bool,
+    /// Wall time of this session.
+    pub seconds: f64,
+    /// Why the truth is not a top-level cover.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub miss: Option<Miss>,
+    /// The corpus' `sequential` flag, when given.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sequential: Option<bool>,
+    /// A message for errors.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+}
+
+/// Options of an evaluation.
+#[derive(Clone, Copy, Debug)]
+pub struct EvalOptions {
+    /// Time limit per session.
+    pub timeout: Option<Duration>,
+    /// Worker threads (0: all cores).
+    pub jobs: usize,
+}
+
+/// Explains every session in parallel; `progress` is called once per finished session.
+pub fn evaluate(
+    domain: &Domain,
+    causes: &Causes,
+    common: &[Fact],
+    sessions: &[Session],
+    options: &EvalOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Outcome> {
+    let run = || {
+        sessions
+            .par_iter()
+            .map(|s| {
+                let outcome = score(domain, causes, common, s, options.timeout);
+                progress();
+                outcome
+            })
+            .collect()
+    };
+    match rayon::ThreadPoolBuilder::new().num_threads(options.jobs).stack_size(64 << 20).build() {
+        Ok(pool) => pool.install(run),
+        Err(_) => run(),
+    }
+}
+
+/// Explains one session and scores it.
+pub fn score(domain: &Domain, causes: &Causes, common: &[Fact], s: &Session, timeout: Option<Duration>) -> Outcome {
+    let started = Instant::now();
+    let mut out = Outcome {
+        id: s.id.clone(),
+        status: Status::Error,
+        actions: s.actions.len(),
+        top_level: None,
+        min_cardinality: None,
+        truth_in_top_level: false,
+        truth_in_min_cardinality: false,
+        seconds: 0.0,
+        miss: None,
+        sequential: s.sequential,
+        error: None,
+    };
+    let finish = |mut out: Outcome| {
+        out.seconds = started.elapsed().as_secs_f64();
+        out
+    };
+    let Some(goal) = s.goal(domain) else {
+        out.miss = Some(Miss::UnknownGoal);
+        out.error = Some(format!("goal {} is not a task of the domain", s.goal_text()));
+        return finish(out);
+    };
+    // The session's own facts come first, then the shared ones, as the corpus prescribes.
+    let init: Vec<Fact> = s.init.iter().chain(common).cloned().collect();
+    let actions = s.actions.iter().map(|(n, a)| (*n, a.clone(), None)).collect();
+    let obs = match explain::observations::replay(domain, &init, actions) {
+        Ok(o) => o,
+        Err(e) => {
+            out.miss = Some(Miss::NotApplicable);
+            out.error = Some(e.to_string());
+            return finish(out);
+        }
+    };
+    let options = Options { parsimony: Parsimony::MinCardinality, max_covers: 0, timeout, ..Options::default() };
+    let e = match explain::explain(domain, causes, &obs, &options) {
+        Ok(e) => e,
+        Err(err) => {
+            out.miss = Some(Miss::EvalFailed);
+            out.error = Some(err.to_string());
+            return finish(out);
+        }
+    };
+    let Some(graph) = &e.graph else {
+        out.status = Status::TimedOut;
+        out.miss = Some(Miss::TimedOut);
+        return finish(out);
+    };
+    out.status = Status::Complete;
+    out.top_level = e.counts.top_level;
+    out.min_cardinality = e.counts.min_cardinality;
+    let n = obs.len() as u32;
+    let roots: Vec<_> = e
+        .table
+        .by_start
+        .first()
+        .map_or(&[][..], |v| v.as_slice())
+        .iter()
+        .copied()
+        .filter(|&r| e.table.node(r).end == n && agrees(&e.table.node(r).intention, &goal))
+        .collect();
+    out.truth_in_top_level = roots.iter().any(|&r| graph.contains(&[r]));
+    out.truth_in_min_cardinality = out.truth_in_top_level && e.counts.cardinality == Some(1);
+    if !out.truth_in_top_level {
+        out.miss = Some(match (s.interleaved, s.sequential) {
+            (Some(true), _) => Miss::Interleaved,
+            (_, Some(false)) => Miss::NotSequential,
+            _ if roots.is_empty() => Miss::NoCover,
+            _ => Miss::MidLevel,
+        });
+    }
+    finish(out)
+}
+
+/// Whether an inferred intention is the goal (an argument EXPLAIN left unknown agrees).
+fn agrees(found: &Intention, goal: &Intention) -> bool {
+    found.task == goal.task && found.args.iter().zip(goal.args.iter()).all(|(f, g)| f.is_none() || f == g)
+}
