@@ -95,10 +95,11 @@ impl Hooks {
         Hooks::default()
     }
 
-    /// The built-in arithmetic, comparisons and list construction.
+    /// The built-in hooks: arithmetic, comparisons, lists, and geometry.
     pub fn builtin() -> Hooks {
         let mut hooks = Hooks::empty();
         crate::builtins::register(&mut hooks);
+        crate::geometry::register(&mut hooks);
         hooks
     }
 

@@ -6,6 +6,7 @@ pub mod check;
 pub mod diagnostics;
 pub mod eval;
 pub mod explain;
+pub mod geometry;
 pub mod hooks;
 pub mod ir;
 pub mod logic;

@@ -53,7 +53,7 @@ fn collect_binds(cond: &Cond, out: &mut Vec<VarId>) {
         Cond::Atom(atom) => out.extend(atom.args.iter().filter_map(var)),
         Cond::Equal(a, b) => out.extend([a, b].into_iter().filter_map(var)),
         Cond::Assign(v, _, _) => out.push(*v),
-        Cond::Not(_) | Cond::Forall(..) | Cond::Test(_) => {}
+        Cond::Not(_) | Cond::Forall(..) | Cond::Test(_) | Cond::Bound(_) => {}
     }
 }
 

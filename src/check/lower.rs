@@ -168,9 +168,21 @@ impl Scope {
         let v = VarId(self.vars.names.len() as u16);
         self.vars.names.push(name);
         self.vars.spans.push(span);
-        self.bound.push(false);
+        self.bound.resize(self.vars.names.len(), false);
         self.visible.push((name, v));
         v
+    }
+
+    /// Snapshots of `bound` may predate variables created since; both helpers allow for that.
+    fn is_bound(&self, v: VarId) -> bool {
+        self.bound.get(v.0 as usize).copied().unwrap_or(false)
+    }
+
+    fn set_bound(&mut self, v: VarId) {
+        if self.bound.len() <= v.0 as usize {
+            self.bound.resize(v.0 as usize + 1, false);
+        }
+        self.bound[v.0 as usize] = true;
     }
 
     fn var(&mut self, name: &ast::Name) -> VarId {
@@ -300,7 +312,7 @@ impl<'a> Lowerer<'a> {
             ast::Term::Var(n) => {
                 let v = scope.var(n);
                 if let Some(context) = need_bound {
-                    if !scope.bound[v.0 as usize] {
+                    if !scope.is_bound(v) {
                         self.errors.push(CheckError::UnboundVariable {
                             name: n.text.clone(),
                             span: n.span,
@@ -328,7 +340,7 @@ impl<'a> Lowerer<'a> {
     fn bind_vars(&self, terms: &[Term], scope: &mut Scope) {
         for t in terms {
             if let Term::Var(v) = t {
-                scope.bound[v.0 as usize] = true;
+                scope.set_bound(*v);
             }
         }
     }
@@ -356,14 +368,10 @@ impl<'a> Lowerer<'a> {
                     });
                 }
                 scope.bound = before;
-                if let Some(a) = after {
-                    for (i, b) in a.into_iter().enumerate() {
-                        if i < scope.bound.len() {
-                            scope.bound[i] |= b;
-                        }
-                    }
-                }
                 scope.bound.resize(scope.vars.len(), false);
+                for (i, b) in after.into_iter().flatten().enumerate() {
+                    scope.bound[i] |= b;
+                }
                 ir::Cond::Or(lowered.into_iter().collect::<Option<_>>()?)
             }
             ast::Cond::Not(inner, _) => ir::Cond::Not(Box::new(self.local(scope, |cx, scope| cx.cond(inner, scope))?)),
@@ -398,10 +406,11 @@ impl<'a> Lowerer<'a> {
             ast::Cond::Assign(var, t, span) => {
                 let value = self.term(t, scope, None)?;
                 let v = scope.var(var);
-                scope.bound[v.0 as usize] = true;
+                scope.set_bound(v);
                 ir::Cond::Assign(v, value, *span)
             }
             ast::Cond::Call(call) => self.test(&call.hook, &call.args, call.span, scope)?,
+            ast::Cond::Bound(var, _) => ir::Cond::Bound(scope.var(var)),
             ast::Cond::Atom(atom) => {
                 let name = Symbol::intern(&atom.name.text);
                 if self.hooks.get(name).is_some() {

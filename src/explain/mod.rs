@@ -6,6 +6,7 @@
 
 pub mod covers;
 pub mod observations;
+pub mod smile;
 pub mod table;
 pub mod tree;
 

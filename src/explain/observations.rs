@@ -3,7 +3,7 @@
 //! Three input forms (see the README): JSON `{"init": [FACT…], "actions": [[name, arg…], …]}`
 //! with states computed by the operators, JSON `{"steps": [{"state": [FACT…], "action": […]}, …]}`
 //! with a given state per step, and the s-expression form
-//! `(observations (init FACT…) (actions TASK…))`.
+//! `(observations (init FACT…) (actions TASK…))`; and SMILE demonstrations (see `smile`).
 
 use miette::Diagnostic;
 use thiserror::Error;
@@ -133,7 +133,12 @@ pub fn read(source: &Source, domain: &Domain) -> Result<Observations, Vec<Observ
     } else {
         let json: serde_json::Value = serde_json::from_str(&source.text)
             .map_err(|e| vec![ObservationError::Json { message: e.to_string(), line: e.line(), column: e.column() }])?;
-        from_json(&json, domain).map_err(|e| vec![e])
+        let read = if super::smile::is_smile(&json) {
+            super::smile::observations(&json, domain)
+        } else {
+            from_json(&json, domain)
+        };
+        read.map_err(|e| vec![e])
     }
 }
 

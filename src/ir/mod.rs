@@ -126,6 +126,8 @@ pub enum Cond {
     Assign(VarId, Term, Span),
     /// A hook test.
     Test(HookCall),
+    /// Whether a variable has a value.
+    Bound(VarId),
 }
 
 /// A task with argument terms, as written in a subtask list or a problem.

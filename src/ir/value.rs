@@ -19,6 +19,10 @@ pub enum Value {
     Bool(bool),
     /// A list (vectors and matrices arrive as nested lists).
     List(Arc<[Value]>),
+    /// A matrix; vectors are one-column matrices.
+    Matrix(Arc<nalgebra::DMatrix<f64>>),
+    /// A rigid-body pose (rotation and translation).
+    Pose(Arc<nalgebra::Isometry3<f64>>),
 }
 
 impl Value {
@@ -39,6 +43,9 @@ impl Value {
             Value::Float(_) => "float",
             Value::Bool(_) => "boolean",
             Value::List(_) => "list",
+            Value::Matrix(m) if m.ncols() == 1 => "vector",
+            Value::Matrix(_) => "matrix",
+            Value::Pose(_) => "pose",
         }
     }
 
@@ -62,6 +69,8 @@ impl PartialEq for Value {
             (Value::Int(a), Value::Float(b)) | (Value::Float(b), Value::Int(a)) => integral(*b) == Some(*a),
             (Value::Bool(a), Value::Bool(b)) => a == b,
             (Value::List(a), Value::List(b)) => a == b,
+            (Value::Matrix(a), Value::Matrix(b)) => a == b,
+            (Value::Pose(a), Value::Pose(b)) => a == b,
             _ => false,
         }
     }
@@ -81,6 +90,14 @@ impl Hash for Value {
             },
             Value::Bool(b) => (3u8, b).hash(state),
             Value::List(items) => (4u8, items.as_ref()).hash(state),
+            Value::Matrix(m) => {
+                (5u8, m.nrows(), m.ncols()).hash(state);
+                m.iter().for_each(|x| x.to_bits().hash(state));
+            }
+            Value::Pose(p) => {
+                6u8.hash(state);
+                p.to_homogeneous().iter().for_each(|x| x.to_bits().hash(state));
+            }
         }
     }
 }
@@ -102,6 +119,12 @@ impl fmt::Display for Value {
                 }
                 f.write_str("]")
             }
+            Value::Matrix(m) => write!(f, "{}", Value::List(rows(m).into())),
+            Value::Pose(p) => write!(
+                f,
+                "{}",
+                Value::List(rows(&nalgebra::DMatrix::from_iterator(4, 4, p.to_homogeneous().iter().copied())).into())
+            ),
         }
     }
 }
@@ -114,8 +137,18 @@ impl serde::Serialize for Value {
             Value::Float(x) => s.serialize_f64(*x),
             Value::Bool(b) => s.serialize_bool(*b),
             Value::List(items) => s.collect_seq(items.iter()),
+            Value::Matrix(m) => s.collect_seq(rows(m)),
+            Value::Pose(p) => {
+                s.collect_seq(rows(&nalgebra::DMatrix::from_iterator(4, 4, p.to_homogeneous().iter().copied())))
+            }
         }
     }
+}
+
+/// A matrix as nested lists of rows (a vector as a list of one-element rows, like the SMILE
+/// files write translations).
+fn rows(m: &nalgebra::DMatrix<f64>) -> Vec<Value> {
+    m.row_iter().map(|r| Value::List(r.iter().map(|x| Value::Float(*x)).collect::<Vec<_>>().into())).collect()
 }
 
 /// Why a JSON value cannot be a `Value`.

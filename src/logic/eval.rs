@@ -197,6 +197,13 @@ impl<'a> Evaluator<'a> {
                 env.undo(mark);
                 flow
             }
+            Cond::Bound(var) => {
+                if env.value(base + var.0 as usize).is_some() {
+                    k(env)
+                } else {
+                    ControlFlow::Continue(())
+                }
+            }
             Cond::Test(call) => match self.call(env, call, base) {
                 Ok(Value::Bool(true)) => k(env),
                 Ok(Value::Bool(false)) => ControlFlow::Continue(()),

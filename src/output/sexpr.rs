@@ -43,6 +43,7 @@ impl Printer<'_> {
             Cond::Atom(a) => self.form(&self.domain.predicates[a.pred.index()].name.to_string(), &a.args),
             Cond::Equal(a, b) => format!("(equal {} {})", self.term(a), self.term(b)),
             Cond::Assign(v, t, _) => format!("(assign ?{} {})", self.vars.names[v.0 as usize], self.term(t)),
+            Cond::Bound(v) => format!("(bound ?{})", self.vars.names[v.0 as usize]),
             Cond::Test(call) => self.form(&self.domain.hooks[call.hook.index()].name.to_string(), &call.args),
         }
     }

@@ -109,6 +109,9 @@ pub enum Cond {
     Equal(Term, Term, Span),
     /// `(assign ?v TERM)`.
     Assign(Name, Term, Span),
+    /// `(bound ?v)`: `?v` has a value here (an htnc extension: lets one axiom accept a given
+    /// value when explaining and compute one when planning).
+    Bound(Name, Span),
     /// `(call f ARG …)`: a hook test.
     Call(Call),
     /// `(pred ARG …)`; a hook test when `pred` names a registered hook.
@@ -125,7 +128,8 @@ impl Cond {
             | Cond::Imply(_, _, s)
             | Cond::Forall(_, _, _, s)
             | Cond::Equal(_, _, s)
-            | Cond::Assign(_, _, s) => *s,
+            | Cond::Assign(_, _, s)
+            | Cond::Bound(_, s) => *s,
             Cond::Call(c) => c.span,
             Cond::Atom(a) => a.span,
         }

@@ -414,6 +414,22 @@ fn read_literal(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Cond> {
             };
             Some(Cond::Assign(var, read_term(&args[1], errors)?, span))
         }
+        Some("bound") => {
+            if !arity(1, "(bound ?VAR)", errors) {
+                return None;
+            }
+            match &args[0].kind {
+                SexpKind::Variable(v) => Some(Cond::Bound(Name { text: v.clone(), span: args[0].span }, span)),
+                _ => {
+                    errors.push(unexpected(
+                        "a variable",
+                        &args[0],
+                        Some("`bound` tests whether a variable has a value"),
+                    ));
+                    None
+                }
+            }
+        }
         Some("call") => Some(Cond::Call(read_call(sexp, errors)?)),
         Some(kw) if kw.starts_with(':') => {
             errors.push(SyntaxError::Unexpected {

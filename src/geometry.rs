@@ -1,0 +1,128 @@
+//! Geometric hooks over nalgebra: vectors, matrices and poses, as robot domains need them.
+
+use std::sync::Arc;
+
+use nalgebra::{DMatrix, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+
+use crate::hooks::{Arity, HookError, Hooks};
+use crate::ir::{Symbol, Value};
+
+/// A value as a matrix: matrices as they are, a list of numbers as a column vector, a list of
+/// equally long lists as rows.
+pub fn matrix(v: &Value) -> Result<DMatrix<f64>, HookError> {
+    let number =
+        |x: &Value| x.as_f64().ok_or_else(|| HookError(format!("expected a number, got the {} `{x}`", x.type_name())));
+    match v {
+        Value::Matrix(m) => Ok((**m).clone()),
+        Value::List(items) if items.iter().all(|i| i.as_f64().is_some()) => {
+            Ok(DMatrix::from_iterator(items.len(), 1, items.iter().map(|i| i.as_f64().unwrap_or(0.0))))
+        }
+        Value::List(rows) => {
+            let rows: Vec<&[Value]> = rows
+                .iter()
+                .map(|r| match r {
+                    Value::List(r) => Ok(r.as_ref()),
+                    other => Err(HookError(format!(
+                        "expected a row (a list of numbers), got the {} `{other}`",
+                        other.type_name()
+                    ))),
+                })
+                .collect::<Result<_, _>>()?;
+            let ncols = rows.first().map_or(0, |r| r.len());
+            if rows.iter().any(|r| r.len() != ncols) {
+                return Err(HookError("the rows of a matrix must be equally long".to_string()));
+            }
+            let mut m = DMatrix::zeros(rows.len(), ncols);
+            for (i, r) in rows.iter().enumerate() {
+                for (j, x) in r.iter().enumerate() {
+                    m[(i, j)] = number(x)?;
+                }
+            }
+            Ok(m)
+        }
+        other => Err(HookError(format!("expected a vector or matrix, got the {} `{other}`", other.type_name()))),
+    }
+}
+
+fn vector3(v: &Value) -> Result<Vector3<f64>, HookError> {
+    let m = matrix(v)?;
+    if m.len() != 3 || (m.ncols() != 1 && m.nrows() != 1) {
+        return Err(HookError(format!("expected a 3-vector, got a {}x{} matrix", m.nrows(), m.ncols())));
+    }
+    Ok(Vector3::new(m[0], m[1], m[2]))
+}
+
+fn rotation(v: &Value) -> Result<UnitQuaternion<f64>, HookError> {
+    let m = matrix(v)?;
+    if m.shape() != (3, 3) {
+        return Err(HookError(format!("expected a 3x3 rotation, got a {}x{} matrix", m.nrows(), m.ncols())));
+    }
+    // Recorded rotations are rounded; the nearest rotation is the one meant.
+    Ok(UnitQuaternion::from_matrix(&Matrix3::from_iterator(m.iter().copied())))
+}
+
+fn pose(v: &Value) -> Result<Isometry3<f64>, HookError> {
+    match v {
+        Value::Pose(p) => Ok(**p),
+        other => Err(HookError(format!("expected a pose, got the {} `{other}`", other.type_name()))),
+    }
+}
+
+fn mat(m: DMatrix<f64>) -> Value {
+    Value::Matrix(Arc::new(m))
+}
+
+fn col(v: Vector3<f64>) -> Value {
+    mat(DMatrix::from_column_slice(3, 1, v.as_slice()))
+}
+
+/// Adds the geometric hooks.
+pub fn register(hooks: &mut Hooks) {
+    hooks
+        .function(
+            "vector",
+            Arity::at_least(1),
+            "a column vector from numbers, or from one list of numbers",
+            |a| match a {
+                [one @ Value::List(_)] => matrix(one).map(mat),
+                many => matrix(&Value::List(many.to_vec().into())).map(mat),
+            },
+        )
+        .function("matrix", Arity::exactly(1), "a matrix from a list of rows", |a| matrix(&a[0]).map(mat))
+        .function("norm", Arity::exactly(1), "Euclidean norm of a vector (Frobenius norm of a matrix)", |a| {
+            Ok(Value::Float(matrix(&a[0])?.norm()))
+        })
+        .function("distance", Arity::exactly(2), "Euclidean distance between two vectors of the same size", |a| {
+            let (x, y) = (matrix(&a[0])?, matrix(&a[1])?);
+            if x.len() != y.len() {
+                return Err(HookError(format!("vectors of sizes {} and {}", x.len(), y.len())));
+            }
+            Ok(Value::Float(x.iter().zip(y.iter()).map(|(p, q)| (p - q).powi(2)).sum::<f64>().sqrt()))
+        })
+        .function("pose", Arity::exactly(2), "a pose from a 3x3 rotation and a 3-vector translation", |a| {
+            Ok(Value::Pose(Arc::new(Isometry3::from_parts(Translation3::from(vector3(&a[1])?), rotation(&a[0])?))))
+        })
+        .function("compose", Arity::exactly(2), "the pose of doing the second pose in the frame of the first", |a| {
+            Ok(Value::Pose(Arc::new(pose(&a[0])? * pose(&a[1])?)))
+        })
+        .function("inverse", Arity::exactly(1), "the inverse of a pose", |a| {
+            Ok(Value::Pose(Arc::new(pose(&a[0])?.inverse())))
+        })
+        .function("transform", Arity::exactly(2), "a point (3-vector) moved by a pose", |a| {
+            Ok(col(pose(&a[0])?.transform_point(&vector3(&a[1])?.into()).coords))
+        })
+        .function("translation", Arity::exactly(1), "the translation of a pose", |a| {
+            Ok(col(pose(&a[0])?.translation.vector))
+        })
+        .function("rotation", Arity::exactly(1), "the rotation of a pose as a 3x3 matrix", |a| {
+            let r = pose(&a[0])?.rotation.to_rotation_matrix();
+            Ok(mat(DMatrix::from_iterator(3, 3, r.matrix().iter().copied())))
+        })
+        .function("arm-name", Arity::exactly(1), "the name of a Baxter arm: 1 is `left`, 2 is `right`", |a| {
+            match a[0].as_f64() {
+                Some(x) if x == 1.0 => Ok(Value::Sym(Symbol::intern("left"))),
+                Some(x) if x == 2.0 => Ok(Value::Sym(Symbol::intern("right"))),
+                _ => Err(HookError(format!("an arm is 1 (left) or 2 (right), not `{}`", a[0]))),
+            }
+        });
+}
