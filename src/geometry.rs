@@ -120,8 +120,8 @@ pub fn register(hooks: &mut Hooks) {
         })
         .function("arm-name", Arity::exactly(1), "the name of a Baxter arm: 1 is `left`, 2 is `right`", |a| {
             match a[0].as_f64() {
-                Some(x) if x == 1.0 => Ok(Value::Sym(Symbol::intern("left"))),
-                Some(x) if x == 2.0 => Ok(Value::Sym(Symbol::intern("right"))),
+                Some(1.0) => Ok(Value::Sym(Symbol::intern("left"))),
+                Some(2.0) => Ok(Value::Sym(Symbol::intern("right"))),
                 _ => Err(HookError(format!("an arm is 1 (left) or 2 (right), not `{}`", a[0]))),
             }
         });
