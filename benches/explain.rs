@@ -28,6 +28,35 @@ fn bench(c: &mut Criterion) {
             b.iter(|| explain(&d.domain, &d.causes, &obs, &options).expect("explain"))
         });
     }
+    let dir = std::env::var_os("HTNC_CORPORA")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|| "../shared/corpora".into())
+        .join("baxter");
+    if !dir.is_dir() {
+        eprintln!("NOTICE: Baxter corpus not found at {}; skipping the demonstrations", dir.display());
+        return;
+    }
+    let baxter = compiled("domains/baxter.htn");
+    for demo in [
+        "remove_red_drive_1",
+        "remove_red_drive_2",
+        "replace_red_with_green_1",
+        "replace_red_with_green_2",
+        "replace_red_with_spare_1",
+        "replace_red_with_spare_2",
+        "swap_red_with_green_1",
+        "swap_red_with_green_2",
+        "il",
+        "ai",
+        "um",
+    ] {
+        let source = Source::read(&dir.join(format!("demo_{demo}.json"))).expect("demo");
+        let obs = observations::read(&source, &baxter.domain).expect("observations");
+        let options = Options { parsimony: Parsimony::MinCardinality, ..Options::default() };
+        c.bench_function(&format!("explain/baxter/{demo}"), |b| {
+            b.iter(|| explain(&baxter.domain, &baxter.causes, &obs, &options).expect("explain"))
+        });
+    }
 }
 
 criterion_group!(benches, bench);

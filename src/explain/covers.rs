@@ -11,8 +11,7 @@ use std::time::Instant;
 
 use rustc_hash::FxHashMap;
 
-use super::table::{Cx, Interrupted, Node, NodeId, Table, parents};
-use crate::logic::Env;
+use super::table::{Cx, Interrupted, Node, NodeId, Table};
 
 /// Objectives that decompose over the roots of a cover.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -178,15 +177,8 @@ impl Iterator for CoverIter<'_> {
 
 /// Builds the state graph from the complete table.
 pub fn build(cx: &Cx<'_>, table: &Table, deadline: Option<Instant>) -> Result<Graph, Interrupted> {
-    let mut solver = Solver {
-        cx,
-        table,
-        deadline,
-        graph: Graph { n: cx.obs.len() as u32, ..Graph::default() },
-        caused: FxHashMap::default(),
-        env: Env::new(),
-        ticks: 0,
-    };
+    let mut solver =
+        Solver { cx, table, deadline, graph: Graph { n: cx.obs.len() as u32, ..Graph::default() }, ticks: 0 };
     solver.solve(0, &[])?;
     Ok(solver.graph)
 }
@@ -196,9 +188,6 @@ struct Solver<'a, 'c> {
     table: &'a Table,
     deadline: Option<Instant>,
     graph: Graph,
-    /// Whether a sequence of contiguous roots has a cause.
-    caused: FxHashMap<Box<[NodeId]>, bool>,
-    env: Env,
     ticks: u32,
 }
 
@@ -233,7 +222,7 @@ impl Solver<'_, '_> {
         let mut best_count = [0u128; 5];
         for i in 0..self.table.by_start[pos as usize].len() {
             let root = self.table.by_start[pos as usize][i];
-            if self.mid_level(window, root)? {
+            if self.mid_level(window, root) {
                 continue;
             }
             let mut w: Vec<NodeId> = window.iter().copied().chain([root]).collect();
@@ -268,37 +257,26 @@ impl Solver<'_, '_> {
     }
 
     /// Whether appending `root` makes some window of ≤ M roots ending at it have a cause.
-    fn mid_level(&mut self, window: &[NodeId], root: NodeId) -> Result<bool, Interrupted> {
+    fn mid_level(&self, window: &[NodeId], root: NodeId) -> bool {
         let m = self.cx.causes.max_len;
         for len in 1..=m.min(window.len() + 1) {
-            let seq: Box<[NodeId]> = window[window.len() + 1 - len..].iter().copied().chain([root]).collect();
-            if let Some(&c) = self.caused.get(&seq) {
-                if c {
-                    return Ok(true);
-                }
+            let start = window.len() + 1 - len;
+            // Most windows match no child-name sequence at all: the trie says so without
+            // allocating a key.
+            let names = window[start..].iter().chain([&root]).map(|&n| self.table.node(n).intention.task);
+            let mut at = Some(self.cx.causes.root());
+            for name in names {
+                at = at.and_then(|p| self.cx.causes.step(p, name));
+            }
+            if at.is_none_or(|p| self.cx.causes.entries_at(p).is_empty()) {
                 continue;
             }
-            let c = self.has_cause(&seq)?;
-            self.caused.insert(seq, c);
-            if c {
-                return Ok(true);
+            let seq: Vec<NodeId> = window[start..].iter().copied().chain([root]).collect();
+            if self.table.has_cause(&seq) {
+                return true;
             }
         }
-        Ok(false)
-    }
-
-    fn has_cause(&mut self, seq: &[NodeId]) -> Result<bool, Interrupted> {
-        let names: Vec<_> = seq.iter().map(|&n| self.table.node(n).intention.task).collect();
-        let j = self.table.node(seq[0]).start as usize;
-        let k = self.table.node(seq[seq.len() - 1]).end as usize;
-        let mut out = Vec::new();
-        for &entry in self.cx.causes.lookup(&names) {
-            parents(self.cx, self.table, &mut self.env, entry, seq, j, k, &mut out).map_err(Interrupted::Eval)?;
-            if !out.is_empty() {
-                return Ok(true);
-            }
-        }
-        Ok(false)
+        false
     }
 }
 

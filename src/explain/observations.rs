@@ -362,6 +362,7 @@ pub fn replay(domain: &Domain, init: &[Fact], actions: Vec<Action>) -> Result<Ob
         }
         tasks.push(task);
     }
+    states.iter_mut().for_each(State::freeze);
     Ok(Observations { actions: tasks, states })
 }
 
@@ -415,5 +416,6 @@ pub fn with_states(domain: &Domain, steps: Vec<Step>) -> Result<Observations, Ob
         _ => State::new(domain),
     };
     states.push(last);
+    states.iter_mut().for_each(State::freeze);
     Ok(Observations { actions: tasks, states })
 }

@@ -4,7 +4,8 @@
 //! `STEP = {"state": {"objects": {ID: TYPE…}, "gripping": [LEFT, RIGHT]}, "task": NAME,
 //! "args": [ARG…]}`. Each state becomes the facts `(type ID TYPE)` for every object and
 //! `(gripping 1.0 LEFT)`, `(gripping 2.0 RIGHT)` (arms are numbered as in the args: 1.0 is the
-//! left arm, 2.0 the right). A task name becomes a symbol by lower-casing it and writing `-`
+//! left arm, 2.0 the right). A rotation or translation argument (an array of equally long
+//! arrays of numbers) becomes a matrix. A task name becomes a symbol by lower-casing it and writing `-`
 //! for each space; an observed action also gets the primitive-task `!`:
 //! `"move arm and grasp"` is `!move-arm-and-grasp`, `"move object"` is `move-object`.
 
@@ -73,8 +74,25 @@ fn args(step: &serde_json::Value, at: &str) -> Result<Box<[Value]>, ObservationE
     items
         .iter()
         .enumerate()
-        .map(|(i, a)| Value::from_json(a).map_err(|e| shape(format!("{at}.args[{i}]"), &e.to_string())))
+        .map(|(i, a)| value(a).map_err(|e| shape(format!("{at}.args[{i}]"), &e.to_string())))
         .collect()
+}
+
+/// An argument: a non-empty array of equally long arrays of numbers (a rotation R, a
+/// translation t) becomes a matrix; anything else converts as usual.
+fn value(json: &serde_json::Value) -> Result<Value, crate::ir::JsonValueError> {
+    let rows: Option<Vec<Vec<f64>>> = json.as_array().filter(|r| !r.is_empty()).and_then(|rows| {
+        rows.iter()
+            .map(|r| r.as_array().filter(|r| !r.is_empty()).and_then(|r| r.iter().map(|x| x.as_f64()).collect()))
+            .collect()
+    });
+    match rows {
+        Some(rows) if rows.iter().all(|r| r.len() == rows[0].len()) => {
+            let m = nalgebra::DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j]);
+            Ok(Value::Matrix(std::sync::Arc::new(m)))
+        }
+        _ => Value::from_json(json),
+    }
 }
 
 fn name(step: &serde_json::Value, at: &str) -> Result<String, ObservationError> {

@@ -10,7 +10,7 @@
 use std::ops::ControlFlow;
 use std::time::Instant;
 
-use rustc_hash::FxHashMap;
+use rustc_hash::{FxHashMap, FxHashSet};
 
 use super::Observations;
 use crate::causes::{CauseEntry, Causes, Prefix};
@@ -85,18 +85,27 @@ pub struct Table {
     pub nodes: Vec<Node>,
     /// Nodes by start position, in creation order.
     pub by_start: Vec<Vec<NodeId>>,
-    index: FxHashMap<(Intention, u32, u32), NodeId>,
+    index: FxHashMap<NodeKey, NodeId>,
+    /// Every child sequence that has a cause. Phase 1 examines every contiguous sequence of
+    /// nodes whose names some method's subtasks spell, so a window of roots has a cause
+    /// exactly when it is in here.
+    caused: FxHashSet<Box<[NodeId]>>,
 }
 
 impl Table {
     /// The node of an intention over a span, if any.
     pub fn find(&self, intention: &Intention, start: u32, end: u32) -> Option<NodeId> {
-        self.index.get(&(intention.clone(), start, end)).copied()
+        self.index.get(&NodeKey(intention.clone(), start, end)).copied()
     }
 
     /// The node.
     pub fn node(&self, id: NodeId) -> &Node {
         &self.nodes[id as usize]
+    }
+
+    /// Whether this sequence of nodes is the child sequence of some derivation.
+    pub fn has_cause(&self, children: &[NodeId]) -> bool {
+        self.caused.contains(children)
     }
 }
 
@@ -133,7 +142,12 @@ pub struct Cx<'a> {
 /// Builds the table; when interrupted, also says why (the table then holds what was found).
 pub fn build(cx: &Cx<'_>, budget: Budget) -> (Table, Option<Interrupted>) {
     let n = cx.obs.len();
-    let mut table = Table { nodes: Vec::new(), by_start: vec![Vec::new(); n + 1], index: FxHashMap::default() };
+    let mut table = Table {
+        nodes: Vec::new(),
+        by_start: vec![Vec::new(); n + 1],
+        index: FxHashMap::default(),
+        caused: FxHashSet::default(),
+    };
     let mut env = Env::new();
     let mut found = Vec::new();
     let mut ticks = 0u32;
@@ -249,6 +263,9 @@ fn derive(
     found.clear();
     parents(cx, table, env, entry, children, j, k, found).map_err(Interrupted::Eval)?;
     let parent = cx.causes.entries[entry as usize].parent;
+    if !found.is_empty() && !table.caused.contains(children) {
+        table.caused.insert(children.into());
+    }
     for found in found.drain(..) {
         let intention = Intention { task: parent, args: found.args };
         let before = table.nodes.len();
@@ -264,8 +281,19 @@ fn derive(
     Ok(())
 }
 
+/// A node's identity: its intention and span. Hashing the task and the span alone is cheap
+/// (arguments may be matrices), and nodes of one task over one span are few.
+#[derive(Clone, Debug, PartialEq, Eq)]
+struct NodeKey(Intention, u32, u32);
+
+impl std::hash::Hash for NodeKey {
+    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
+        (self.0.task, self.1, self.2).hash(state);
+    }
+}
+
 fn insert(table: &mut Table, intention: Intention, start: u32, end: u32, derivation: Option<Derivation>) -> NodeId {
-    let key = (intention, start, end);
+    let key = NodeKey(intention, start, end);
     let id = match table.index.get(&key) {
         Some(&id) => id,
         None => {
@@ -293,7 +321,7 @@ fn insert(table: &mut Table, intention: Intention, start: u32, end: u32, derivat
 
 /// Every parent intention that the CAUSES entry yields for these children over `[j, k)`.
 #[allow(clippy::too_many_arguments)]
-pub fn parents(
+fn parents(
     cx: &Cx<'_>,
     table: &Table,
     env: &mut Env,
@@ -329,7 +357,12 @@ pub fn parents(
     }
     let mut result = Ok(());
     if ok {
-        let child_starts: Vec<usize> = children.iter().map(|&c| table.node(c).start as usize).collect();
+        // Only an elided child needs to know where the kept ones start.
+        let child_starts: Vec<usize> = if e.elided.is_empty() {
+            Vec::new()
+        } else {
+            children.iter().map(|&c| table.node(c).start as usize).collect()
+        };
         let flow = eval.satisfy(env, &branch.pre, base, &mut |env| {
             for (t, v) in &deferred {
                 match eval.value(env, t, base) {

@@ -5,6 +5,8 @@
 
 use std::ops::ControlFlow;
 
+use smallvec::SmallVec;
+
 use super::EvalError;
 use super::env::Env;
 use super::state::State;
@@ -236,7 +238,8 @@ impl<'a> Evaluator<'a> {
     }
 
     fn atom(&self, env: &mut Env, atom: &Atom, base: usize, depth: usize, k: &mut dyn FnMut(&mut Env) -> Flow) -> Flow {
-        let mut args = Vec::with_capacity(atom.args.len());
+        // Literals rarely have more than a few arguments: keep them off the heap.
+        let mut args: SmallVec<[Resolved; 4]> = SmallVec::with_capacity(atom.args.len());
         for t in atom.args.iter() {
             match self.resolve(env, t, base) {
                 Ok(r) => args.push(r),
@@ -246,7 +249,7 @@ impl<'a> Evaluator<'a> {
         let facts = self.state.facts_of(atom.pred);
         if args.iter().all(|a| matches!(a, Resolved::Val(_))) {
             // Ground: one hash lookup instead of a scan.
-            let ground: Vec<Value> = args
+            let ground: SmallVec<[Value; 4]> = args
                 .iter()
                 .map(|a| match a {
                     Resolved::Val(v) => v.clone(),
@@ -255,6 +258,20 @@ impl<'a> Evaluator<'a> {
                 .collect();
             if facts.contains(ground.as_slice()) {
                 k(env)?;
+            }
+        } else if let Some(indexed) = match args.first() {
+            Some(Resolved::Val(first)) => self.state.facts_with_first(atom.pred, first),
+            _ => None,
+        } {
+            for fact in indexed {
+                let mark = env.mark();
+                let ok = args[1..].iter().zip(fact[1..].iter()).all(|(a, v)| match a {
+                    Resolved::Val(x) => x == v,
+                    Resolved::Var(c) => env.unify_value(*c, v),
+                });
+                let flow = if ok { k(env) } else { ControlFlow::Continue(()) };
+                env.undo(mark);
+                flow?;
             }
         } else {
             for fact in facts {

@@ -1,7 +1,7 @@
 //! World states: sets of ground facts, grouped by predicate, in a defined order.
 
 use indexmap::{IndexMap, IndexSet};
-use rustc_hash::FxBuildHasher;
+use rustc_hash::{FxBuildHasher, FxHashMap};
 
 use crate::ir::{Domain, Fact, PredId, Symbol, Value};
 
@@ -10,17 +10,26 @@ type FactSet = IndexSet<Args, FxBuildHasher>;
 
 /// A state. Facts of one predicate are tried in the order they entered the state: the initial
 /// facts in file order, then added facts at the end. Deleting keeps the order of the rest.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default)]
 pub struct State {
     by_pred: Vec<FactSet>,
     /// Facts whose predicate the domain never mentions: kept so nothing the user gave is lost.
     other: IndexMap<(Symbol, usize), FactSet>,
+    /// Per predicate, fact positions by first argument, in state order. Built by `freeze` for
+    /// states that no longer change (EXPLAIN's), dropped by any change.
+    by_first: Option<Vec<FxHashMap<Value, Vec<u32>>>>,
+}
+
+impl PartialEq for State {
+    fn eq(&self, other: &State) -> bool {
+        self.by_pred == other.by_pred && self.other == other.other
+    }
 }
 
 impl State {
     /// An empty state for a domain.
     pub fn new(domain: &Domain) -> State {
-        State { by_pred: vec![FactSet::default(); domain.predicates.len()], other: IndexMap::new() }
+        State { by_pred: vec![FactSet::default(); domain.predicates.len()], other: IndexMap::new(), by_first: None }
     }
 
     /// A state holding these facts, in order.
@@ -32,8 +41,37 @@ impl State {
         state
     }
 
+    /// Indexes facts by their first argument, so that a literal whose first argument is bound
+    /// finds its facts without a scan. Any later change drops the index.
+    pub fn freeze(&mut self) {
+        let index = self
+            .by_pred
+            .iter()
+            .map(|set| {
+                let mut m: FxHashMap<Value, Vec<u32>> = FxHashMap::default();
+                for (i, args) in set.iter().enumerate() {
+                    if let Some(first) = args.first() {
+                        m.entry(first.clone()).or_default().push(i as u32);
+                    }
+                }
+                m
+            })
+            .collect();
+        self.by_first = Some(index);
+    }
+
+    /// The facts of a predicate whose first argument is `first`, in state order, when the
+    /// state is frozen; `None` when it is not (then scan `facts_of`).
+    pub fn facts_with_first(&self, pred: PredId, first: &Value) -> Option<impl Iterator<Item = &Args>> {
+        let index = self.by_first.as_ref()?;
+        let set = &self.by_pred[pred.index()];
+        let positions = index[pred.index()].get(first).map_or(&[][..], Vec::as_slice);
+        Some(positions.iter().filter_map(move |&i| set.get_index(i as usize)))
+    }
+
     /// Adds a fact by name; true if it was not there.
     pub fn insert_fact(&mut self, domain: &Domain, pred: Symbol, args: Args) -> bool {
+        self.by_first = None;
         match domain.predicate(pred, args.len()) {
             Some(p) => self.insert(p, args),
             None => self.other.entry((pred, args.len())).or_default().insert(args),
@@ -52,16 +90,19 @@ impl State {
 
     /// Adds a fact; true if it was not there.
     pub fn insert(&mut self, pred: PredId, args: Args) -> bool {
+        self.by_first = None;
         self.by_pred[pred.index()].insert(args)
     }
 
     /// Removes a fact; its former position, if it was there (for undoing).
     pub fn remove(&mut self, pred: PredId, args: &[Value]) -> Option<usize> {
+        self.by_first = None;
         self.by_pred[pred.index()].shift_remove_full(args).map(|(i, _)| i)
     }
 
     /// Puts a removed fact back at its former position.
     pub fn restore(&mut self, pred: PredId, index: usize, args: Args) {
+        self.by_first = None;
         let set = &mut self.by_pred[pred.index()];
         let (at, _) = set.insert_full(args);
         set.move_index(at, index.min(set.len() - 1));
@@ -69,6 +110,7 @@ impl State {
 
     /// Removes the fact added last (for undoing an add).
     pub fn remove_added(&mut self, pred: PredId, args: &[Value]) {
+        self.by_first = None;
         self.by_pred[pred.index()].shift_remove(args);
     }
 
