@@ -186,3 +186,11 @@ fn generated_sessions_are_explained_with_their_goal() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn a_failing_hook_names_itself_its_call_site_and_its_values() {
+    let run = common::htnc(&["explain", "tests/cases/obs/reach.htn", "tests/cases/obs/reach-bad-position.json"]);
+    assert_eq!(run.code, 1);
+    assert!(run.stderr.contains("htnc::eval::hook_failed"), "{}", run.stderr);
+    insta::assert_snapshot!("explain__hook_failed", run.stderr);
+}

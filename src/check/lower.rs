@@ -413,7 +413,9 @@ impl<'a> Lowerer<'a> {
             ast::Cond::Bound(var, _) => ir::Cond::Bound(scope.var(var)),
             ast::Cond::Atom(atom) => {
                 let name = Symbol::intern(&atom.name.text);
-                if self.hooks.get(name).is_some() {
+                // Function hooks compute values (terms); a literal is a hook call only for a test
+                // hook, so a domain may keep a predicate named like a function (`distance`).
+                if self.hooks.get(name).is_some_and(|h| h.kind == crate::hooks::HookKind::Test) {
                     return self.test(&atom.name, &atom.args, atom.span, scope);
                 }
                 let args: Vec<Option<Term>> = atom.args.iter().map(|a| self.term(a, scope, None)).collect();

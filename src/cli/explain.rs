@@ -82,7 +82,14 @@ impl Explain {
             Ok(obs) => obs,
             Err(errors) => {
                 for e in &errors {
-                    eprint!("{}", render(e, &source, common::style()));
+                    match e {
+                        // A condition failed: its span is in the domain, not the observations.
+                        explain::ObservationError::Eval { step, source: cause } => {
+                            eprintln!("error: while replaying action {step} of {}:", source.name);
+                            eprint!("{}", render(cause, &loaded.sources[d.source], common::style()));
+                        }
+                        other => eprint!("{}", render(other, &source, common::style())),
+                    }
                 }
                 return Ok(ExitCode::from(1));
             }

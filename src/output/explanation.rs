@@ -99,13 +99,17 @@ impl View<'_> {
     /// Graphviz DOT of the covering forests of the selected covers, one cluster per cover.
     pub fn dot(&self) -> String {
         let mut out = String::from(
-            "digraph explanation {\n  rankdir=TB;\n  node [shape=box, style=rounded, fontname=\"Helvetica\"];\n",
+            "digraph explanation {\n  rankdir=TB;\n  ordering=out;\n  node [shape=box, style=rounded, fontname=\"Helvetica\"];\n",
         );
         let mut next = 0usize;
         for (i, cover) in self.explanation.covers.iter().enumerate() {
             out.push_str(&format!("  subgraph cluster_{} {{\n    label=\"cover {}\";\n", i + 1, i + 1));
-            for &r in cover {
-                tree_dot(self.domain, &self.tree(r), &mut next, &mut out);
+            let roots: Vec<usize> =
+                cover.iter().map(|&r| tree_dot(self.domain, &self.tree(r), &mut next, &mut out)).collect();
+            // Roots side by side, in the order they cover the observations.
+            if roots.len() > 1 {
+                let chain: Vec<String> = roots.iter().map(|r| format!("n{r}")).collect();
+                out.push_str(&format!("    {{ rank=same; {} [style=invis]; }}\n", chain.join(" -> ")));
             }
             out.push_str("  }\n");
         }
