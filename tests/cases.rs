@@ -50,6 +50,7 @@ fn every_check_has_a_broken_case() {
         "htnc::check::unknown_domain",
         "htnc::check::not_ground",
         "htnc::causes::unfixed_parameter",
+        "htnc::causes::too_many_orders",
     ] {
         assert!(all.contains(code), "no broken case exercises {code}");
     }

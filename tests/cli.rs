@@ -194,3 +194,10 @@ fn a_failing_hook_names_itself_its_call_site_and_its_values() {
     assert!(run.stderr.contains("htnc::eval::hook_failed"), "{}", run.stderr);
     insta::assert_snapshot!("explain__hook_failed", run.stderr);
 }
+
+#[test]
+fn axiom_recursion_is_reported_not_overflowed() {
+    let run = common::htnc(&["plan", "tests/cases/obs/loop.htn", "tests/cases/obs/loop.htn"]);
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    assert!(run.stderr.contains("htnc::eval::axiom_recursion"), "{}", run.stderr);
+}

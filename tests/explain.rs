@@ -144,3 +144,42 @@ fn inapplicable_actions_name_the_step_and_the_failed_precondition() {
     let text = errs[0].to_string();
     assert!(text.contains("action 1") && text.contains("(ontable ?b)"), "{text}");
 }
+
+#[test]
+fn every_parsimony_criterion_on_gmr() {
+    // Covers: <t> (9 nodes, every chain 2 deep), <g m z> (8 nodes, shortest chain 0) and
+    // <x m r> (8 nodes, shortest chain 0); every cover's deepest chain is 2.
+    let d = common::domain("domains/toy.htn");
+    let obs = common::observations(&d, r#"{"actions": [["!g"], ["!m"], ["!r"], ["!g"], ["!m"], ["!r"]]}"#);
+    let t = &["(t) [0,6)"][..];
+    let gmz = &["(!g) [0,1)", "(!m) [1,2)", "(z) [2,6)"][..];
+    let xmr = &["(x) [0,4)", "(!m) [4,5)", "(!r) [5,6)"][..];
+    for (criterion, expected) in [
+        (Parsimony::MaxDepth, set(&[t, gmz, xmr])),
+        (Parsimony::MinimaxDepth, set(&[t])),
+        (Parsimony::MinForestSize, set(&[gmz, xmr])),
+        (Parsimony::MaxForestSize, set(&[t])),
+        (Parsimony::Irredundancy, set(&[t, gmz, xmr])),
+        (Parsimony::MinParameters, set(&[t, gmz, xmr])),
+    ] {
+        let e = common::explain(&d, &obs, criterion);
+        assert_eq!(common::cover_set(&d, &e), expected, "{criterion:?}");
+        assert_eq!(e.counts.selected, Some(expected.len() as u128), "{criterion:?}");
+    }
+}
+
+#[test]
+fn irredundancy_drops_covers_that_contain_another() {
+    // p causes <a b> and <a b c>; r causes <c>. Top-level: <p [0,3)> and <p [0,2), r [2,3)>.
+    // The second holds the first as a subsequence (same task, same start), so it is redundant.
+    let d = common::compile(
+        "irr.htn",
+        "(defdomain irr ((:operator (!a) () () ()) (:operator (!b) () () ()) (:operator (!c) () () ())
+           (:method (p) () ((!a) (!b))) (:method (p) () ((!a) (!b) (!c))) (:method (r) () ((!c)))))",
+    );
+    let obs = common::observations(&d, r#"{"actions": [["!a"], ["!b"], ["!c"]]}"#);
+    let all = common::explain(&d, &obs, Parsimony::TopLevel);
+    assert_eq!(common::cover_set(&d, &all), set(&[&["(p) [0,3)"], &["(p) [0,2)", "(r) [2,3)"]]));
+    let irr = common::explain(&d, &obs, Parsimony::Irredundancy);
+    assert_eq!(common::cover_set(&d, &irr), set(&[&["(p) [0,3)"]]));
+}
