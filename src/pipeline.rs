@@ -57,6 +57,20 @@ impl Loaded {
 
 /// Parses and checks every file; problems are checked against the domains among them, and
 /// their facts count as producers of predicates for the domain's "can never hold" warning.
+///
+/// ```
+/// use htnc::explain::{Options, Parsimony, explain, observations};
+/// use htnc::{Hooks, Source, load};
+///
+/// let domain = "(defdomain toy ((:operator (!g) () () ()) (:operator (!m) () () ())
+///                              (:method (p) () ((!g) (!m)))))";
+/// let loaded = load(vec![Source::new("toy.htn", domain)], &Hooks::builtin());
+/// assert!(!loaded.has_errors());
+/// let d = &loaded.domains[0];
+/// let obs = observations::read(&Source::new("obs.json", r#"{"actions": [["!g"], ["!m"]]}"#), &d.domain).unwrap();
+/// let e = explain(&d.domain, &d.causes, &obs, &Options { parsimony: Parsimony::TopLevel, ..Options::default() }).unwrap();
+/// assert_eq!(e.counts.top_level, Some(1)); // <p>: <!g !m> is mid-level, p causes it
+/// ```
 pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
     let mut diagnostics: Vec<(usize, HtncError)> = Vec::new();
     let mut files = Vec::with_capacity(sources.len());
