@@ -95,7 +95,8 @@ pub struct State {
 pub struct Graph {
     /// States; 0 is the start.
     pub states: Vec<State>,
-    index: FxHashMap<(u32, Box<[NodeId]>), u32>,
+    /// Per position, states by window (looked up by slice, without allocating a key).
+    index: Vec<FxHashMap<Box<[NodeId]>, u32>>,
     n: u32,
 }
 
@@ -177,8 +178,9 @@ impl Iterator for CoverIter<'_> {
 
 /// Builds the state graph from the complete table.
 pub fn build(cx: &Cx<'_>, table: &Table, deadline: Option<Instant>) -> Result<Graph, Interrupted> {
-    let mut solver =
-        Solver { cx, table, deadline, graph: Graph { n: cx.obs.len() as u32, ..Graph::default() }, ticks: 0 };
+    let n = cx.obs.len();
+    let graph = Graph { n: n as u32, index: vec![FxHashMap::default(); n + 1], ..Graph::default() };
+    let mut solver = Solver { cx, table, deadline, graph, ticks: 0 };
     solver.solve(0, &[])?;
     Ok(solver.graph)
 }
@@ -193,8 +195,7 @@ struct Solver<'a, 'c> {
 
 impl Solver<'_, '_> {
     fn solve(&mut self, pos: u32, window: &[NodeId]) -> Result<u32, Interrupted> {
-        let key = (pos, Box::<[NodeId]>::from(window));
-        if let Some(&id) = self.graph.index.get(&key) {
+        if let Some(&id) = self.graph.index[pos as usize].get(window) {
             return Ok(id);
         }
         self.ticks += 1;
@@ -205,13 +206,13 @@ impl Solver<'_, '_> {
         let terminal = pos == self.graph.n;
         self.graph.states.push(State {
             pos,
-            window: key.1.clone(),
+            window: window.into(),
             next: Vec::new(),
             count: u128::from(terminal),
             best: OBJECTIVES.map(|o| if terminal { o.identity() } else { 0 }),
             best_count: [u128::from(terminal); 5],
         });
-        self.graph.index.insert(key, id);
+        self.graph.index[pos as usize].insert(window.into(), id);
         if terminal {
             return Ok(id);
         }
@@ -225,7 +226,7 @@ impl Solver<'_, '_> {
             if self.mid_level(window, root) {
                 continue;
             }
-            let mut w: Vec<NodeId> = window.iter().copied().chain([root]).collect();
+            let mut w: smallvec::SmallVec<[NodeId; 8]> = window.iter().copied().chain([root]).collect();
             if w.len() > keep {
                 w.drain(..w.len() - keep);
             }
