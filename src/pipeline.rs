@@ -125,7 +125,7 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
             }
             continue;
         };
-        match check::lower_problem(p, &domains[di].domain) {
+        match check::lower_problem(p, &domains[di].domain, hooks) {
             Ok(problem) => loaded_problems.push(LoadedProblem { problem, domain: di, source: i }),
             Err(errs) => diagnostics.extend(errs.into_iter().map(|e| (i, e.into()))),
         }

@@ -155,3 +155,18 @@ fn generated_monroe_sessions_are_recognised() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn baxter_goals_in_a_dock_scene() {
+    let loaded =
+        common::load(&[common::root().join("domains/baxter.htn"), common::root().join("examples/baxter-problems.htn")]);
+    assert!(!loaded.has_errors(), "{}", common::rendered(&loaded));
+    let d = &loaded.domains[0];
+    assert_eq!(loaded.problems.len(), 6);
+    for p in &loaded.problems {
+        for seed in [None, Some(1), Some(2), Some(3)] {
+            let init = State::from_facts(&d.domain, &p.problem.facts);
+            assert!(common::roundtrip::round_trip(d, &init, &p.problem.tasks, seed), "{}: no plan", p.problem.name);
+        }
+    }
+}

@@ -190,7 +190,9 @@ pub enum CheckError {
     #[error("problem {what} must be ground")]
     #[diagnostic(
         code(htnc::check::not_ground),
-        help("facts and top-level tasks take constants only: replace the variable or hook call by a value")
+        help(
+            "facts and top-level tasks take constants (and hook calls on constants): replace the variable by a value"
+        )
     )]
     NotGround {
         /// "facts" or "tasks".
@@ -198,6 +200,21 @@ pub enum CheckError {
         /// The offending term.
         #[label("not a constant")]
         span: Span,
+    },
+    /// A hook call on constants in a problem failed.
+    #[error("hook `{hook}` failed here: {message}")]
+    #[diagnostic(
+        code(htnc::check::constant_hook_failed),
+        help("a call in a fact or task is computed when the problem is loaded; give it arguments it accepts")
+    )]
+    ConstantHookFailed {
+        /// The hook.
+        hook: String,
+        /// The call.
+        #[label("computed when the problem is loaded")]
+        span: Span,
+        /// The hook's explanation.
+        message: String,
     },
     /// The same variable bound twice in one `forall` list.
     #[error("variable `?{name}` is listed twice")]

@@ -44,31 +44,76 @@ fn first_offset(e: &CheckError) -> usize {
     miette::Diagnostic::labels(e).and_then(|mut l| l.next()).map_or(0, |l| l.offset())
 }
 
-/// Checks a problem against its (checked) domain.
-pub fn lower_problem(problem: &ast::Problem, domain: &ir::Domain) -> Result<ir::Problem, Vec<CheckError>> {
+/// Checks a problem against its (checked) domain. Hook calls with constant arguments in facts
+/// and tasks (`(vector 1 2 3)`) are computed here, once.
+pub fn lower_problem(
+    problem: &ast::Problem,
+    domain: &ir::Domain,
+    hooks: &Hooks,
+) -> Result<ir::Problem, Vec<CheckError>> {
     let mut errors = Vec::new();
     let mut facts = Vec::with_capacity(problem.facts.len());
     for fact in &problem.facts {
-        if let Some(args) = ground_args(&fact.args, "facts", &mut errors) {
+        if let Some(args) = ground_args(&fact.args, "facts", hooks, &mut errors) {
             facts.push(ir::Fact { pred: Symbol::intern(&fact.name.text), args });
         }
     }
-    let tasks = lower_ground_network(&problem.tasks, domain, &mut errors);
+    let tasks = lower_ground_network(&problem.tasks, domain, hooks, &mut errors);
     match tasks {
         Some(tasks) if errors.is_empty() => Ok(ir::Problem { name: Symbol::intern(&problem.name.text), facts, tasks }),
         _ => Err(errors),
     }
 }
 
-fn ground_args(args: &[ast::Term], what: &'static str, errors: &mut Vec<CheckError>) -> Option<Box<[ir::Value]>> {
+fn ground_args(
+    args: &[ast::Term],
+    what: &'static str,
+    hooks: &Hooks,
+    errors: &mut Vec<CheckError>,
+) -> Option<Box<[ir::Value]>> {
     let mut out = Vec::with_capacity(args.len());
     for arg in args {
-        match constant(arg) {
-            Some(v) => out.push(v),
-            None => errors.push(CheckError::NotGround { what, span: arg.span() }),
+        if let Some(v) = fold(arg, what, hooks, errors) {
+            out.push(v);
         }
     }
     (out.len() == args.len()).then(|| out.into())
+}
+
+/// A constant, or a hook call on constants computed now.
+fn fold(term: &ast::Term, what: &'static str, hooks: &Hooks, errors: &mut Vec<CheckError>) -> Option<ir::Value> {
+    let ast::Term::Call(call) = term else {
+        let c = constant(term);
+        if c.is_none() {
+            errors.push(CheckError::NotGround { what, span: term.span() });
+        }
+        return c;
+    };
+    let Some(hook) = hooks.get(Symbol::intern(&call.hook.text)) else {
+        let help = match closest(&call.hook.text, hooks.iter().map(|h| h.name.as_str())) {
+            Some(s) => format!("did you mean `{s}`?"),
+            None => "`htnc hooks` lists the built-in hooks".to_string(),
+        };
+        errors.push(CheckError::UnknownHook { name: call.hook.text.clone(), span: call.hook.span, help });
+        return None;
+    };
+    if !hook.arity.accepts(call.args.len()) {
+        errors.push(CheckError::HookArity {
+            name: call.hook.text.clone(),
+            expected: hook.arity.to_string(),
+            found: call.args.len(),
+            span: call.span,
+        });
+        return None;
+    }
+    let args = ground_args(&call.args, what, hooks, errors)?;
+    match (hook.f)(&args) {
+        Ok(v) => Some(v),
+        Err(e) => {
+            errors.push(CheckError::ConstantHookFailed { hook: call.hook.text.clone(), span: call.span, message: e.0 });
+            None
+        }
+    }
 }
 
 fn constant(term: &ast::Term) -> Option<ir::Value> {
@@ -80,7 +125,12 @@ fn constant(term: &ast::Term) -> Option<ir::Value> {
     }
 }
 
-fn lower_ground_network(net: &ast::Network, domain: &ir::Domain, errors: &mut Vec<CheckError>) -> Option<ir::Network> {
+fn lower_ground_network(
+    net: &ast::Network,
+    domain: &ir::Domain,
+    hooks: &Hooks,
+    errors: &mut Vec<CheckError>,
+) -> Option<ir::Network> {
     match net {
         ast::Network::Task(atom) => {
             let name = Symbol::intern(&atom.name.text);
@@ -99,7 +149,7 @@ fn lower_ground_network(net: &ast::Network, domain: &ir::Domain, errors: &mut Ve
                 });
                 return None;
             }
-            let args = ground_args(&atom.args, "tasks", errors)?;
+            let args = ground_args(&atom.args, "tasks", hooks, errors)?;
             Some(ir::Network::Task(ir::TaskTemplate {
                 task,
                 args: args.iter().cloned().map(Term::Const).collect(),
@@ -108,7 +158,7 @@ fn lower_ground_network(net: &ast::Network, domain: &ir::Domain, errors: &mut Ve
         }
         ast::Network::Ordered(items, _) | ast::Network::Unordered(items, _) => {
             let lowered: Vec<Option<ir::Network>> =
-                items.iter().map(|n| lower_ground_network(n, domain, errors)).collect();
+                items.iter().map(|n| lower_ground_network(n, domain, hooks, errors)).collect();
             let lowered: Box<[ir::Network]> = lowered.into_iter().collect::<Option<_>>()?;
             Some(if matches!(net, ast::Network::Ordered(..)) {
                 ir::Network::Ordered(lowered)
