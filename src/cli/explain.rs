@@ -10,42 +10,6 @@ use htnc::output::explanation::View;
 use super::CliError;
 use super::common::{self, Format};
 
-/// Parsimony criteria as written on the command line.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Criterion {
-    /// Every top-level cover.
-    TopLevel,
-    /// Fewest roots (default).
-    MinCardinality,
-    /// No other top-level cover is a subsequence of it.
-    Irredundancy,
-    /// Deepest covering tree.
-    MaxDepth,
-    /// Largest shortest causal chain.
-    MinimaxDepth,
-    /// Fewest nodes in the covering forest.
-    MinForestSize,
-    /// Most nodes in the covering forest.
-    MaxForestSize,
-    /// Fewest distinct parameters.
-    MinParameters,
-}
-
-impl From<Criterion> for Parsimony {
-    fn from(c: Criterion) -> Parsimony {
-        match c {
-            Criterion::TopLevel => Parsimony::TopLevel,
-            Criterion::MinCardinality => Parsimony::MinCardinality,
-            Criterion::Irredundancy => Parsimony::Irredundancy,
-            Criterion::MaxDepth => Parsimony::MaxDepth,
-            Criterion::MinimaxDepth => Parsimony::MinimaxDepth,
-            Criterion::MinForestSize => Parsimony::MinForestSize,
-            Criterion::MaxForestSize => Parsimony::MaxForestSize,
-            Criterion::MinParameters => Parsimony::MinParameters,
-        }
-    }
-}
-
 /// Explain an observed action sequence: its top-level covers, pruned by parsimony.
 #[derive(clap::Args)]
 pub struct Explain {
@@ -55,7 +19,7 @@ pub struct Explain {
     observations: PathBuf,
     /// Which covers to select.
     #[arg(long, value_enum, default_value = "min-cardinality")]
-    parsimony: Criterion,
+    parsimony: Parsimony,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
@@ -94,8 +58,7 @@ impl Explain {
                 return Ok(ExitCode::from(1));
             }
         };
-        let options =
-            Options { parsimony: self.parsimony.into(), max_covers: self.max_covers, timeout, ..Options::default() };
+        let options = Options { parsimony: self.parsimony, max_covers: self.max_covers, timeout, ..Options::default() };
         let explanation = match explain::explain(&d.domain, &d.causes, &obs, &options) {
             Ok(e) => e,
             Err(e) => {

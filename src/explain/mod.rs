@@ -27,6 +27,7 @@ use crate::logic::EvalError;
 
 /// The parsimony criteria of the paper (copct's names in brackets).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Parsimony {
     /// Every top-level cover.
