@@ -66,6 +66,17 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// Whether two variable-or-constant terms are equal, when both have values (without
+    /// cloning them); `None` when either is unbound or a call.
+    fn known_equal(&self, env: &Env, a: &Term, b: &Term, base: usize) -> Option<bool> {
+        let (x, y) = match (a, b) {
+            (Term::Var(va), Term::Var(vb)) => (env.value(base + va.0 as usize)?, env.value(base + vb.0 as usize)?),
+            (Term::Var(va), c) | (c, Term::Var(va)) => (env.value(base + va.0 as usize)?, constant(c)?),
+            (c, d) => (constant(c)?, constant(d)?),
+        };
+        Some(x == y)
+    }
+
     /// Unifies a term of the frame at `a_base` with a term of the frame at `b_base`.
     pub fn unify(&self, env: &mut Env, a: &Term, a_base: usize, b: &Term, b_base: usize) -> Result<bool, EvalError> {
         let ra = self.resolve(env, a, a_base)?;
@@ -145,6 +156,12 @@ impl<'a> Evaluator<'a> {
                 ControlFlow::Continue(())
             }
             Cond::Not(inner) => {
+                // `(not (equal a b))` on two known values is a comparison: no trail, no closure.
+                if let Cond::Equal(a, b) = inner.as_ref() {
+                    if let Some(same) = self.known_equal(env, a, b, base) {
+                        return if same { ControlFlow::Continue(()) } else { k(env) };
+                    }
+                }
                 let mark = env.mark();
                 let flow = self.cond(env, inner, base, depth, &mut |_| ControlFlow::Break(Stop::Done));
                 env.undo(mark);
@@ -175,6 +192,22 @@ impl<'a> Evaluator<'a> {
                 }
             }
             Cond::Atom(atom) => self.atom(env, atom, base, depth, k),
+            Cond::Equal(a, b) if !matches!((a, b), (Term::Call(_), _) | (_, Term::Call(_))) => {
+                match self.known_equal(env, a, b, base) {
+                    Some(true) => return k(env),
+                    Some(false) => return ControlFlow::Continue(()),
+                    None => {}
+                }
+                let (ra, rb) = match (self.resolve(env, a, base), self.resolve(env, b, base)) {
+                    (Ok(ra), Ok(rb)) => (ra, rb),
+                    (Err(e), _) | (_, Err(e)) => return ControlFlow::Break(Stop::Error(e)),
+                };
+                let mark = env.mark();
+                let ok = unify_resolved(env, &ra, &rb);
+                let flow = if ok { k(env) } else { ControlFlow::Continue(()) };
+                env.undo(mark);
+                flow
+            }
             Cond::Equal(a, b) => {
                 let (ra, rb) = match (self.resolve(env, a, base), self.resolve(env, b, base)) {
                     (Ok(ra), Ok(rb)) => (ra, rb),
@@ -343,6 +376,13 @@ impl<'a> Evaluator<'a> {
         env.undo(mark);
         env.pop_frame(frame);
         flow
+    }
+}
+
+fn constant(t: &Term) -> Option<&Value> {
+    match t {
+        Term::Const(v) => Some(v),
+        _ => None,
     }
 }
 
