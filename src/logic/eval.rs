@@ -86,8 +86,12 @@ impl<'a> Evaluator<'a> {
 
     /// Unifies a term with a value.
     pub fn unify_with(&self, env: &mut Env, t: &Term, base: usize, v: &Value) -> Result<bool, EvalError> {
-        let r = self.resolve(env, t, base)?;
-        Ok(unify_resolved(env, &r, &Resolved::Val(v.clone())))
+        // Compare in place; only a binding needs a copy of the value.
+        Ok(match t {
+            Term::Const(c) => c == v,
+            Term::Var(var) => env.unify_value(base + var.0 as usize, v),
+            Term::Call(call) => self.call(env, call, base)? == *v,
+        })
     }
 
     /// The value of a term if it is bound, `None` if it is an unbound variable.
