@@ -196,23 +196,13 @@ impl<'a> Evaluator<'a> {
                 }
             }
             Cond::Atom(atom) => self.atom(env, atom, base, depth, k),
-            Cond::Equal(a, b) if !matches!((a, b), (Term::Call(_), _) | (_, Term::Call(_))) => {
+            Cond::Equal(a, b) => {
+                // Two known values: a comparison, without trail or copies.
                 match self.known_equal(env, a, b, base) {
                     Some(true) => return k(env),
                     Some(false) => return ControlFlow::Continue(()),
                     None => {}
                 }
-                let (ra, rb) = match (self.resolve(env, a, base), self.resolve(env, b, base)) {
-                    (Ok(ra), Ok(rb)) => (ra, rb),
-                    (Err(e), _) | (_, Err(e)) => return ControlFlow::Break(Stop::Error(e)),
-                };
-                let mark = env.mark();
-                let ok = unify_resolved(env, &ra, &rb);
-                let flow = if ok { k(env) } else { ControlFlow::Continue(()) };
-                env.undo(mark);
-                flow
-            }
-            Cond::Equal(a, b) => {
                 let (ra, rb) = match (self.resolve(env, a, base), self.resolve(env, b, base)) {
                     (Ok(ra), Ok(rb)) => (ra, rb),
                     (Err(e), _) | (_, Err(e)) => return ControlFlow::Break(Stop::Error(e)),
