@@ -84,25 +84,6 @@ fn ground_tasks_are_comparable() {
 }
 
 #[test]
-fn monroe_goals_with_random_choices() {
-    let loaded =
-        common::load(&[common::root().join("domains/monroe.htn"), common::root().join("examples/monroe-problems.htn")]);
-    assert!(!loaded.has_errors(), "{}", common::rendered(&loaded));
-    let d = &loaded.domains[0];
-    assert_eq!(loaded.problems.len(), 11);
-    for p in &loaded.problems {
-        for seed in 0..8 {
-            let init = State::from_facts(&d.domain, &p.problem.facts);
-            assert!(
-                common::roundtrip::round_trip(d, &init, &p.problem.tasks, Some(seed)),
-                "{}: no plan",
-                p.problem.name
-            );
-        }
-    }
-}
-
-#[test]
 fn generated_monroe_sessions_are_recognised() {
     let dir = std::env::temp_dir().join(format!("htnc-monroe-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
@@ -156,17 +137,27 @@ fn generated_monroe_sessions_are_recognised() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
-#[test]
-fn baxter_goals_in_a_dock_scene() {
-    let loaded =
-        common::load(&[common::root().join("domains/baxter.htn"), common::root().join("examples/baxter-problems.htn")]);
+/// Plans every problem of an example file with each seed and checks the round trip.
+fn round_trip_examples(domain: &str, problems: &str, expected: usize, seeds: &[Option<u64>]) {
+    let loaded = common::load(&[common::root().join(domain), common::root().join(problems)]);
     assert!(!loaded.has_errors(), "{}", common::rendered(&loaded));
     let d = &loaded.domains[0];
-    assert_eq!(loaded.problems.len(), 6);
+    assert_eq!(loaded.problems.len(), expected);
     for p in &loaded.problems {
-        for seed in [None, Some(1), Some(2), Some(3)] {
+        for &seed in seeds {
             let init = State::from_facts(&d.domain, &p.problem.facts);
             assert!(common::roundtrip::round_trip(d, &init, &p.problem.tasks, seed), "{}: no plan", p.problem.name);
         }
     }
+}
+
+#[test]
+fn monroe_goals_with_random_choices() {
+    let seeds: Vec<Option<u64>> = (0..8).map(Some).collect();
+    round_trip_examples("domains/monroe.htn", "examples/monroe-problems.htn", 11, &seeds);
+}
+
+#[test]
+fn baxter_goals_in_a_dock_scene() {
+    round_trip_examples("domains/baxter.htn", "examples/baxter-problems.htn", 6, &[None, Some(1), Some(2), Some(3)]);
 }
