@@ -8,6 +8,7 @@ pub mod eval;
 pub mod explain;
 pub mod geometry;
 pub mod hooks;
+pub mod imitation;
 pub mod ir;
 pub mod logic;
 pub mod output;

@@ -80,7 +80,7 @@ fn args(step: &serde_json::Value, at: &str) -> Result<Box<[Value]>, ObservationE
 
 /// An argument: a non-empty array of equally long arrays of numbers (a rotation R, a
 /// translation t) becomes a matrix; anything else converts as usual.
-fn value(json: &serde_json::Value) -> Result<Value, crate::ir::JsonValueError> {
+pub(crate) fn value(json: &serde_json::Value) -> Result<Value, crate::ir::JsonValueError> {
     let rows: Option<Vec<Vec<f64>>> = json.as_array().filter(|r| !r.is_empty()).and_then(|rows| {
         rows.iter()
             .map(|r| r.as_array().filter(|r| !r.is_empty()).and_then(|r| r.iter().map(|x| x.as_f64()).collect()))

@@ -1,0 +1,303 @@
+//! Scenes: the objects of a situation as part-whole trees, and the facts they stand for.
+//!
+//! A scene is JSON (see the README, "Scenes"):
+//! `{"objects": [OBJECT…], "gripping": [LEFT, RIGHT], "reach": {"left": PLACES, "right": PLACES},
+//! "relations": [[NAME, ARG…]…]}` with `OBJECT = {"id", "type", "parent"?, "pose"?: {"R", "t"},
+//! "attributes"?: {KEY: VALUE}}` and `PLACES` either `"all"` or a list of object ids.
+
+use std::collections::HashMap;
+
+use indexmap::IndexMap;
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::ImitationError;
+use crate::explain::smile;
+use crate::ir::{Fact, Symbol, Value};
+use crate::syntax::canonical;
+
+/// One object of a scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Object {
+    /// Its id (case-folded like every symbol).
+    pub id: String,
+    /// Its type, e.g. `Cartridge`.
+    #[serde(rename = "type")]
+    pub kind: String,
+    /// The whole it is part of, or the place it rests on or in.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub parent: Option<String>,
+    /// Where it rests relative to its parent: then it is movable, else a fixed part.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pose: Option<Pose>,
+    /// Colour, shape and other attributes that matching compares.
+    #[serde(default, skip_serializing_if = "IndexMap::is_empty")]
+    pub attributes: IndexMap<String, String>,
+}
+
+/// A pose as the SMILE demonstrations write it: a 3x3 rotation and a 3x1 translation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Pose {
+    /// Rotation, three rows of three.
+    #[serde(rename = "R")]
+    pub r: [[f64; 3]; 3],
+    /// Translation, three rows of one.
+    pub t: [[f64; 1]; 3],
+}
+
+impl Pose {
+    /// The pose of a rotation about z by `angle` and a translation.
+    pub fn planar(angle: f64, x: f64, y: f64, z: f64) -> Pose {
+        let (s, c) = angle.sin_cos();
+        Pose { r: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]], t: [[x], [y], [z]] }
+    }
+
+    /// As an isometry (the rotation re-orthonormalised, as recorded rotations are rounded).
+    pub fn isometry(&self) -> Isometry3<f64> {
+        let m = Matrix3::from_fn(|i, j| self.r[i][j]);
+        let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix(&m));
+        Isometry3::from_parts(Translation3::new(self.t[0][0], self.t[1][0], self.t[2][0]), rotation)
+    }
+
+    /// From values `R` and `t` (3x3 and 3x1 matrices or nested lists), if they have that shape.
+    pub fn from_values(r: &Value, t: &Value) -> Option<Pose> {
+        let r = matrix(r, 3, 3)?;
+        let t = matrix(t, 3, 1)?;
+        Some(Pose { r: [[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]], t: [[t[0]], [t[1]], [t[2]]] })
+    }
+
+    /// `R` and `t` as matrix values.
+    pub fn values(&self) -> (Value, Value) {
+        let r = nalgebra::DMatrix::from_fn(3, 3, |i, j| self.r[i][j]);
+        let t = nalgebra::DMatrix::from_fn(3, 1, |i, _| self.t[i][0]);
+        (Value::Matrix(std::sync::Arc::new(r)), Value::Matrix(std::sync::Arc::new(t)))
+    }
+
+    /// The translation.
+    pub fn translation(&self) -> Vector3<f64> {
+        Vector3::new(self.t[0][0], self.t[1][0], self.t[2][0])
+    }
+}
+
+/// Row-major entries of a `rows` x `cols` matrix value.
+fn matrix(v: &Value, rows: usize, cols: usize) -> Option<Vec<f64>> {
+    match v {
+        Value::Matrix(m) if m.nrows() == rows && m.ncols() == cols => {
+            Some((0..rows).flat_map(|i| (0..cols).map(move |j| (i, j))).map(|(i, j)| m[(i, j)]).collect())
+        }
+        _ => None,
+    }
+}
+
+/// Which places an arm reaches.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Places {
+    /// Every object of the scene, written `"all"`.
+    All(AllPlaces),
+    /// These objects.
+    Some(Vec<String>),
+}
+
+/// The word `all`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum AllPlaces {
+    /// Everything.
+    All,
+}
+
+/// What each arm reaches.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Reach {
+    /// The left arm (1.0).
+    pub left: Places,
+    /// The right arm (2.0).
+    pub right: Places,
+}
+
+impl Default for Reach {
+    fn default() -> Self {
+        Reach { left: Places::All(AllPlaces::All), right: Places::All(AllPlaces::All) }
+    }
+}
+
+/// A situation: objects, what the hands hold, what they reach, and further relations.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// The objects; a parent must be listed.
+    pub objects: Vec<Object>,
+    /// What the left and right grippers hold (`nothing` for an empty hand).
+    #[serde(default = "empty_hands")]
+    pub gripping: [String; 2],
+    /// What each arm reaches (both reach everything when absent).
+    #[serde(default)]
+    pub reach: Reach,
+    /// Further facts, each `[PREDICATE, ARG…]`; arrays of equally long number arrays are matrices.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub relations: Vec<Vec<serde_json::Value>>,
+}
+
+fn empty_hands() -> [String; 2] {
+    ["nothing".to_string(), "nothing".to_string()]
+}
+
+/// The name of an arm as the domain's `arm-name` gives it.
+pub const ARMS: [&str; 2] = ["left", "right"];
+
+impl Scene {
+    /// Reads a scene, checking that ids are unique, parents exist and part-whole is a forest.
+    pub fn from_json(text: &str) -> Result<Scene, ImitationError> {
+        let mut scene: Scene = serde_json::from_str(text).map_err(|e| ImitationError::SceneJson {
+            message: e.to_string(),
+            line: e.line(),
+            column: e.column(),
+        })?;
+        for o in &mut scene.objects {
+            o.id = canonical(&o.id);
+            o.parent = o.parent.as_deref().map(canonical);
+        }
+        scene.gripping = scene.gripping.map(|g| canonical(&g));
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    fn validate(&self) -> Result<(), ImitationError> {
+        let bad = |why: String| Err(ImitationError::Scene(why));
+        let mut index = HashMap::new();
+        for (i, o) in self.objects.iter().enumerate() {
+            if index.insert(o.id.as_str(), i).is_some() {
+                return bad(format!("object `{}` is listed twice (ids are compared case-insensitively)", o.id));
+            }
+        }
+        for o in &self.objects {
+            let mut at = o;
+            for _ in 0..=self.objects.len() {
+                let Some(p) = &at.parent else { break };
+                let Some(&i) = index.get(p.as_str()) else {
+                    return bad(format!("object `{}` has parent `{p}`, which is not an object of the scene", at.id));
+                };
+                at = &self.objects[i];
+                if at.id == o.id {
+                    return bad(format!("object `{}` is its own ancestor", o.id));
+                }
+            }
+            if o.pose.is_some() && o.parent.is_none() {
+                return bad(format!("object `{}` has a pose but no parent to be relative to", o.id));
+            }
+        }
+        for held in &self.gripping {
+            if held != "nothing" && !index.contains_key(held.as_str()) {
+                return bad(format!("a gripper holds `{held}`, which is not an object of the scene"));
+            }
+            if self.object(held).is_some_and(|o| o.pose.is_some()) {
+                return bad(format!("`{held}` is held, so it cannot also rest somewhere (drop its pose)"));
+            }
+        }
+        for places in [&self.reach.left, &self.reach.right] {
+            if let Places::Some(ids) = places
+                && let Some(id) = ids.iter().find(|id| !index.contains_key(canonical(id).as_str()))
+            {
+                return bad(format!("reach lists `{id}`, which is not an object of the scene"));
+            }
+        }
+        for (i, r) in self.relations.iter().enumerate() {
+            if !r.first().is_some_and(|n| n.is_string()) {
+                return bad(format!("relations[{i}] must be [PREDICATE, ARG…] with a predicate name first"));
+            }
+            if let Some(e) = r[1..].iter().find_map(|a| smile::value(a).err()) {
+                return bad(format!("relations[{i}]: {e}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The object of this id.
+    pub fn object(&self, id: &str) -> Option<&Object> {
+        self.objects.iter().find(|o| o.id == id)
+    }
+
+    /// Ids of the objects whose parent is `id` (`None`: the roots), in order.
+    pub fn children(&self, id: Option<&str>) -> Vec<usize> {
+        (0..self.objects.len()).filter(|&i| self.objects[i].parent.as_deref() == id).collect()
+    }
+
+    /// The facts of the scene (see `domains/baxter.htn` for their meaning): `type`, `at` for
+    /// objects with a pose, `part-of` for the others with a parent, `attribute`, `gripping`,
+    /// `reachable`, and the relations.
+    pub fn facts(&self) -> Vec<Fact> {
+        let fact = |pred: &str, args: Vec<Value>| Fact { pred: Symbol::intern(pred), args: args.into() };
+        let mut facts = Vec::new();
+        for o in &self.objects {
+            let id = Value::sym(&o.id);
+            facts.push(fact("type", vec![id.clone(), Value::sym(&canonical(&o.kind))]));
+            match (&o.parent, &o.pose) {
+                (Some(p), Some(pose)) => {
+                    let (r, t) = pose.values();
+                    facts.push(fact("at", vec![id.clone(), Value::sym(p), r, t]));
+                }
+                (Some(p), None) => facts.push(fact("part-of", vec![id.clone(), Value::sym(p)])),
+                (None, _) => {}
+            }
+            for (k, v) in &o.attributes {
+                facts.push(fact("attribute", vec![id.clone(), Value::sym(&canonical(k)), Value::sym(&canonical(v))]));
+            }
+        }
+        for (arm, held) in self.gripping.iter().enumerate() {
+            facts.push(fact("gripping", vec![Value::Float(arm as f64 + 1.0), Value::sym(held)]));
+        }
+        for (arm, places) in [&self.reach.left, &self.reach.right].into_iter().enumerate() {
+            let ids: Vec<String> = match places {
+                Places::All(_) => self.objects.iter().map(|o| o.id.clone()).collect(),
+                Places::Some(ids) => ids.iter().map(|id| canonical(id)).collect(),
+            };
+            for id in ids {
+                facts.push(fact("reachable", vec![Value::Float(arm as f64 + 1.0), Value::sym(&id)]));
+            }
+        }
+        for r in &self.relations {
+            let name = r[0].as_str().map(canonical).unwrap_or_default();
+            let args = r[1..].iter().filter_map(|a| smile::value(a).ok()).collect();
+            facts.push(fact(&name, args));
+        }
+        facts
+    }
+
+    /// The scene as pretty JSON.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a scene serialises")
+    }
+}
+
+/// The world pose of every object with a pose chain to a root in `facts` (`at` facts).
+pub fn world_poses(facts: &[Fact]) -> HashMap<Symbol, Isometry3<f64>> {
+    let at = Symbol::intern("at");
+    let mut rests: HashMap<Symbol, (Symbol, Isometry3<f64>)> = HashMap::new();
+    for f in facts.iter().filter(|f| f.pred == at && f.args.len() == 4) {
+        if let (Value::Sym(o), Value::Sym(p), Some(pose)) =
+            (&f.args[0], &f.args[1], Pose::from_values(&f.args[2], &f.args[3]))
+        {
+            rests.insert(*o, (*p, pose.isometry()));
+        }
+    }
+    let mut world = HashMap::new();
+    for &o in rests.keys() {
+        let mut pose = Isometry3::identity();
+        let mut at = o;
+        for _ in 0..=rests.len() {
+            match rests.get(&at) {
+                Some((p, local)) => {
+                    pose = local * pose;
+                    at = *p;
+                }
+                None => break,
+            }
+        }
+        world.insert(o, pose);
+    }
+    world
+}
