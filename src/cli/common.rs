@@ -4,7 +4,8 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use htnc::diagnostics::{Style, render};
-use htnc::{Hooks, Loaded, Source};
+use htnc::explain::{ObservationError, Observations};
+use htnc::{CompiledDomain, Hooks, Loaded, Source};
 
 use super::CliError;
 
@@ -46,6 +47,39 @@ pub fn report(loaded: &Loaded, notes: bool) -> bool {
     }
     loaded.has_errors()
 }
+/// Loads one domain file; `None` when its diagnostics (printed) include an error.
+pub fn load_domain(path: &Path) -> Result<Option<Loaded>, CliError> {
+    let loaded = load(&[path.to_path_buf()])?;
+    if report(&loaded, false) {
+        return Ok(None);
+    }
+    if loaded.domains.is_empty() {
+        return Err(CliError::Usage(format!("{} holds no domain", path.display())));
+    }
+    Ok(Some(loaded))
+}
+
+/// Reads observations for a domain; `None` when the file's diagnostics (printed) stop it.
+pub fn read_observations(loaded: &Loaded, d: &CompiledDomain, path: &Path) -> Result<Option<Observations>, CliError> {
+    let source = read(path)?;
+    match htnc::explain::observations::read(&source, &d.domain) {
+        Ok(obs) => Ok(Some(obs)),
+        Err(errors) => {
+            for e in &errors {
+                match e {
+                    // A condition failed: its span is in the domain, not the observations.
+                    ObservationError::Eval { step, source: cause } => {
+                        eprintln!("error: while replaying action {step} of {}:", source.name);
+                        eprint!("{}", render(cause, &loaded.sources[d.source], style()));
+                    }
+                    other => eprint!("{}", render(other, &source, style())),
+                }
+            }
+            Ok(None)
+        }
+    }
+}
+
 /// Pretty JSON with a final newline.
 pub fn json(value: &impl serde::Serialize) -> String {
     let mut s = serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));

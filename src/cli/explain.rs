@@ -34,29 +34,10 @@ pub struct Explain {
 impl Explain {
     pub fn run(self) -> Result<ExitCode, CliError> {
         let timeout = super::plan::seconds(self.timeout)?;
-        let loaded = common::load(std::slice::from_ref(&self.domain))?;
-        if common::report(&loaded, false) {
+        let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
+        let d = &loaded.domains[0];
+        let Some(obs) = common::read_observations(&loaded, d, &self.observations)? else {
             return Ok(ExitCode::from(1));
-        }
-        let Some(d) = loaded.domains.first() else {
-            return Err(CliError::Usage(format!("{} holds no domain", self.domain.display())));
-        };
-        let source = common::read(&self.observations)?;
-        let obs = match explain::observations::read(&source, &d.domain) {
-            Ok(obs) => obs,
-            Err(errors) => {
-                for e in &errors {
-                    match e {
-                        // A condition failed: its span is in the domain, not the observations.
-                        explain::ObservationError::Eval { step, source: cause } => {
-                            eprintln!("error: while replaying action {step} of {}:", source.name);
-                            eprint!("{}", render(cause, &loaded.sources[d.source], common::style()));
-                        }
-                        other => eprint!("{}", render(other, &source, common::style())),
-                    }
-                }
-                return Ok(ExitCode::from(1));
-            }
         };
         let options = Options { parsimony: self.parsimony, max_covers: self.max_covers, timeout, ..Options::default() };
         let explanation = match explain::explain(&d.domain, &d.causes, &obs, &options) {

@@ -7,6 +7,7 @@ mod eval;
 mod explain;
 mod generate;
 mod hooks;
+mod imitate;
 mod plan;
 
 use std::process::ExitCode;
@@ -37,6 +38,12 @@ enum Command {
     Generate(generate::Generate),
     /// List the built-in hooks.
     Hooks(hooks::HooksCmd),
+    /// Imitate a demonstration in a new scene: explain it, match its objects, plan.
+    Imitate(imitate::Imitate),
+    /// Add the skill a demonstration shows to a domain as a new method.
+    Learn(imitate::Learn),
+    /// Print a SMILE demonstration's initial scene, or a random new scene like it (--seed).
+    Scene(imitate::SceneCmd),
 }
 
 /// A failure that is not a diagnostic of the input (unreadable file, bad output path).
@@ -66,6 +73,9 @@ impl Cli {
             Command::Plan(c) => c.run(),
             Command::Generate(c) => c.run(),
             Command::Hooks(c) => c.run(),
+            Command::Imitate(c) => c.run(),
+            Command::Learn(c) => c.run(),
+            Command::Scene(c) => c.run(),
         }
     }
 }

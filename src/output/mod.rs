@@ -1,6 +1,7 @@
 //! The output stage: text, JSON and DOT renderings of compiled tables and results.
 
 pub mod explanation;
+pub mod imitation;
 pub mod plan;
 pub mod sexpr;
 pub mod tables;

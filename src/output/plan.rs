@@ -23,7 +23,7 @@ fn action(domain: &Domain, t: &GroundTask) -> String {
     sexpr::ground(domain.tasks[t.task.index()].name, &t.args)
 }
 
-fn action_json(domain: &Domain, t: &GroundTask) -> Json {
+pub(crate) fn action_json(domain: &Domain, t: &GroundTask) -> Json {
     intention_json(domain, &Intention { task: t.task, args: t.args.iter().cloned().map(Some).collect() })
 }
 

@@ -1,0 +1,171 @@
+//! `htnc imitate`, `htnc learn` and `htnc scene`: imitation learning from one demonstration.
+
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use htnc::diagnostics::render;
+use htnc::imitation::{self, ImitationError, Scene, demo, generate};
+use htnc::output::imitation::View;
+use htnc::planner::{self, Status};
+use htnc::{Loaded, Source};
+
+use super::CliError;
+use super::common::{self, Format};
+
+/// Imitate a demonstration in a new scene: explain, match objects, plan.
+#[derive(clap::Args)]
+pub struct Imitate {
+    /// The domain file.
+    domain: PathBuf,
+    /// The demonstration: a SMILE file, or any observation file together with --demo-scene.
+    demo: PathBuf,
+    /// The new scene (JSON, see the README).
+    scene: PathBuf,
+    /// The demonstration's initial scene (default: reconstructed from the SMILE file).
+    #[arg(long)]
+    demo_scene: Option<PathBuf>,
+    /// Stop planning after this many seconds.
+    #[arg(long)]
+    timeout: Option<f64>,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    format: Format,
+}
+
+/// Add the skill a demonstration shows to the domain as a new method.
+#[derive(clap::Args)]
+pub struct Learn {
+    /// The domain file.
+    domain: PathBuf,
+    /// The demonstration (any observation file).
+    demo: PathBuf,
+    /// The new skill's task name.
+    #[arg(long)]
+    name: String,
+    /// Where to write the extended domain.
+    #[arg(short, long)]
+    output: PathBuf,
+}
+
+/// Print a SMILE demonstration's reconstructed initial scene, or a random new one.
+#[derive(clap::Args)]
+pub struct SceneCmd {
+    /// The SMILE demonstration.
+    demo: PathBuf,
+    /// Print a new random scene like the demonstration's, drawn with this seed.
+    #[arg(long)]
+    seed: Option<u64>,
+}
+
+fn fail(e: &ImitationError, source: &Source) -> ExitCode {
+    eprint!("{}", render(e, source, common::style()));
+    ExitCode::from(1)
+}
+
+fn read_json(source: &Source) -> Result<serde_json::Value, ExitCode> {
+    serde_json::from_str(&source.text)
+        .map_err(|e| fail(&ImitationError::Demo(format!("{}: not JSON: {e}", source.name)), source))
+}
+
+fn read_scene(path: &Path) -> Result<Result<Scene, ExitCode>, CliError> {
+    let source = common::read(path)?;
+    Ok(Scene::from_json(&source.text).map_err(|e| {
+        eprintln!("error: in scene {}:", path.display());
+        fail(&e, &source)
+    }))
+}
+
+fn demo_scene(demo: &Source, given: Option<&Path>) -> Result<Result<Scene, ExitCode>, CliError> {
+    if let Some(path) = given {
+        return read_scene(path);
+    }
+    let json = match read_json(demo) {
+        Ok(j) => j,
+        Err(code) => return Ok(Err(code)),
+    };
+    if !htnc::explain::smile::is_smile(&json) {
+        let e = ImitationError::Demo(format!("{} is not a SMILE demonstration, so its scene is unknown", demo.name));
+        return Ok(Err(fail(&e, demo)));
+    }
+    Ok(demo::scene(&json).map_err(|e| fail(&e, demo)))
+}
+
+macro_rules! or_exit {
+    ($e:expr) => {
+        match $e {
+            Ok(v) => v,
+            Err(code) => return Ok(code),
+        }
+    };
+}
+
+fn domain_error(loaded: &Loaded, d: &htnc::CompiledDomain, e: &ImitationError) -> ExitCode {
+    fail(e, &loaded.sources[d.source])
+}
+
+impl Imitate {
+    pub fn run(self) -> Result<ExitCode, CliError> {
+        let timeout = super::plan::seconds(self.timeout)?;
+        let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
+        let d = &loaded.domains[0];
+        let Some(obs) = common::read_observations(&loaded, d, &self.demo)? else { return Ok(ExitCode::from(1)) };
+        let demo = or_exit!(demo_scene(&common::read(&self.demo)?, self.demo_scene.as_deref())?);
+        let scene = or_exit!(read_scene(&self.scene)?);
+        let options = planner::Options { timeout, ..planner::Options::default() };
+        let im = match imitation::imitate(d, &obs, &demo, &scene, &options) {
+            Ok(im) => im,
+            Err(e) => return Ok(domain_error(&loaded, d, &e)),
+        };
+        let view = View { domain: &d.domain, imitation: &im };
+        let out = match self.format {
+            Format::Text => view.text(),
+            Format::Json => common::json(&view.json()),
+            Format::Dot => view.dot(),
+        };
+        common::print(&out)?;
+        Ok(if im.outcome.status == Status::Found { ExitCode::SUCCESS } else { ExitCode::from(2) })
+    }
+}
+
+impl Learn {
+    pub fn run(self) -> Result<ExitCode, CliError> {
+        let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
+        let d = &loaded.domains[0];
+        let Some(obs) = common::read_observations(&loaded, d, &self.demo)? else { return Ok(ExitCode::from(1)) };
+        let text = match imitation::learn(d, &loaded.sources[d.source].text, &obs, &self.name) {
+            Ok(t) => t,
+            Err(e) => return Ok(domain_error(&loaded, d, &e)),
+        };
+        // The result must load cleanly before it is written: nothing half-made reaches disk.
+        let out =
+            htnc::load(vec![Source::new(self.output.display().to_string(), text.as_str())], &htnc::Hooks::builtin());
+        if common::report(&out, false) {
+            eprintln!("error: the extended domain does not compile; nothing was written");
+            return Ok(ExitCode::from(1));
+        }
+        std::fs::write(&self.output, &text)
+            .map_err(|source| CliError::Io { path: self.output.display().to_string(), source })?;
+        let learned = out.domains[0].domain.methods.last().map(|m| m.head.len()).unwrap_or(0);
+        eprintln!("learned `{}` ({learned} parameters) into {}", self.name, self.output.display());
+        Ok(ExitCode::SUCCESS)
+    }
+}
+
+impl SceneCmd {
+    pub fn run(self) -> Result<ExitCode, CliError> {
+        let source = common::read(&self.demo)?;
+        let json = or_exit!(read_json(&source));
+        let scene = match demo::scene(&json) {
+            Ok(s) => s,
+            Err(e) => return Ok(fail(&e, &source)),
+        };
+        let scene = match self.seed {
+            Some(seed) => generate::new_scene(&scene, seed),
+            None => scene,
+        };
+        let mut out = scene.to_json();
+        out.push('\n');
+        common::print(&out)?;
+        Ok(ExitCode::SUCCESS)
+    }
+}

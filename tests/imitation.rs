@@ -1,0 +1,391 @@
+//! Imitation on the SMILE demonstrations (read from ../shared/corpora; skipped with a notice
+//! when absent): 44 trials in new seeded scenes, embodiment, and the learn round trip.
+
+mod common;
+
+use std::collections::HashMap;
+
+use htnc::CompiledDomain;
+use htnc::explain::{Observations, observations, smile};
+use htnc::imitation::scene::{Places, Pose, world_poses};
+use htnc::imitation::{self, Imitation, Scene, demo, generate};
+use htnc::ir::{Fact, Symbol, Value};
+use htnc::planner::{self, Status};
+use htnc::tree::Tree;
+
+const DEMOS: [&str; 11] = [
+    "remove_red_drive_1",
+    "remove_red_drive_2",
+    "replace_red_with_green_1",
+    "replace_red_with_green_2",
+    "replace_red_with_spare_1",
+    "replace_red_with_spare_2",
+    "swap_red_with_green_1",
+    "swap_red_with_green_2",
+    "il",
+    "ai",
+    "um",
+];
+const SEEDS: [u64; 4] = [1, 2, 3, 4];
+/// How close (metres, radians) the letters' relative poses must come to the demonstration's.
+const TOLERANCE: f64 = 1e-6;
+
+struct Demo {
+    json: serde_json::Value,
+    obs: Observations,
+    scene: Scene,
+}
+
+fn load_demo(dir: &std::path::Path, d: &CompiledDomain, name: &str) -> Demo {
+    let text = std::fs::read_to_string(dir.join(format!("demo_{name}.json"))).expect("demo");
+    let json: serde_json::Value = serde_json::from_str(&text).expect("JSON");
+    let obs = smile::observations(&json, &d.domain).expect("observations");
+    let scene = demo::scene(&json).expect("demo scene");
+    Demo { json, obs, scene }
+}
+
+fn sym(s: &str) -> Value {
+    Value::sym(s)
+}
+
+fn find<'f>(facts: &'f [Fact], pred: &str, first: &Value) -> Vec<&'f Fact> {
+    let pred = Symbol::intern(pred);
+    facts.iter().filter(|f| f.pred == pred && f.args.first() == Some(first)).collect()
+}
+
+/// Where an object rests: (place, pose).
+fn rests(facts: &[Fact], o: &Value) -> Option<(String, Pose)> {
+    let at = find(facts, "at", o);
+    assert!(at.len() <= 1, "{o} rests in {} places", at.len());
+    at.first().map(|f| (f.args[1].to_string(), Pose::from_values(&f.args[2], &f.args[3]).expect("a pose")))
+}
+
+fn same_pose(a: &Pose, r: &Value, t: &Value) -> bool {
+    let b = Pose::from_values(r, t).expect("pose arguments");
+    (0..3)
+        .all(|i| (0..3).all(|j| (a.r[i][j] - b.r[i][j]).abs() < TOLERANCE) && (a.t[i][0] - b.t[i][0]).abs() < TOLERANCE)
+}
+
+/// The plan replayed through the operators from the scene (failing on any precondition that
+/// does not hold), as the state after each action.
+fn replay(d: &CompiledDomain, scene: &Scene, im: &Imitation) -> Vec<Vec<Fact>> {
+    let plan = &im.outcome.plans[0];
+    let actions =
+        plan.actions.iter().map(|a| (d.domain.tasks[a.task.index()].name, a.args.clone(), None)).collect::<Vec<_>>();
+    let obs = observations::replay(&d.domain, &scene.facts(), actions).unwrap_or_else(|e| panic!("invalid plan: {e}"));
+    obs.states.iter().map(|s| s.facts(&d.domain)).collect()
+}
+
+/// What an intention achieves, checked in the state right after its actions.
+fn achieved(d: &CompiledDomain, tree: &Tree, states: &[Vec<Fact>]) -> Result<(), String> {
+    let (task, end) = match tree {
+        Tree::Task { task, end, .. } => (task, *end as usize),
+        Tree::Action { task, at } => (task, *at as usize + 1),
+    };
+    let facts = &states[end];
+    let name = d.domain.tasks[task.task.index()].name.to_string();
+    let a: Vec<Value> = task.args.iter().map(|a| a.clone().expect("planned tasks are ground")).collect();
+    let ok = match name.as_str() {
+        "move-object" | "move-unobstructed-object" => match a[1].to_string().as_str() {
+            arm @ ("left" | "right") => {
+                let number = Value::Float(if arm == "left" { 1.0 } else { 2.0 });
+                find(facts, "gripping", &number).iter().any(|f| f.args[1] == a[0])
+            }
+            place => rests(facts, &a[0]).is_some_and(|(p, pose)| p == place && same_pose(&pose, &a[2], &a[3])),
+        },
+        "discard-object" => rests(facts, &a[0]).is_some_and(|(p, _)| p == "discard-bin"),
+        "move-object-to-free-spot" | "move-unobstructed-object-to-free-spot" => {
+            rests(facts, &a[0]).is_some_and(|(p, _)| p == a[1].to_string())
+        }
+        "open-dock-drawer" => rests(facts, &a[0]).is_some_and(|(_, pose)| pose.translation().norm() > 1.0),
+        "close-dock-drawer" => rests(facts, &a[0]).is_some_and(|(_, pose)| pose.translation().norm() <= 1.0),
+        "!press-dock-toggle" => find(facts, "pressed", &a[1]).iter().any(|f| f.args[1] == a[2]),
+        other => return Err(format!("no postcondition is known for `{other}`")),
+    };
+    if ok { Ok(()) } else { Err(format!("{} is not achieved", htnc::output::trees::intention_text(&d.domain, task))) }
+}
+
+/// The dock's red drive, its slot, and where every drive starts.
+struct Dock {
+    red_drive: String,
+    red_slot: String,
+    start: HashMap<String, String>,
+}
+
+fn dock(scene: &Scene) -> Dock {
+    let led =
+        scene.objects.iter().find(|o| o.attributes.get("colour").map(String::as_str) == Some("red")).expect("red LED");
+    let module = led.parent.clone().expect("the LED's module");
+    let slot = scene
+        .objects
+        .iter()
+        .find(|o| o.parent.as_deref() == Some(&module) && o.kind == "DockSlot")
+        .expect("the module's slot");
+    let start: HashMap<String, String> = scene
+        .objects
+        .iter()
+        .filter(|o| o.kind == "Cartridge")
+        .map(|o| (o.id.clone(), o.parent.clone().expect("a drive rests somewhere")))
+        .collect();
+    let red_drive =
+        start.iter().find(|(_, p)| **p == slot.id).map(|(d, _)| d.clone()).expect("the red module holds a drive");
+    Dock { red_drive, red_slot: slot.id.clone(), start }
+}
+
+fn type_of<'s>(scene: &'s Scene, id: &str) -> &'s str {
+    scene.object(id).map_or("", |o| o.kind.as_str())
+}
+
+/// The task-specific outcome: what happened to the red drive and its slot.
+fn dock_outcome(name: &str, scene: &Scene, last: &[Fact]) -> Result<(), String> {
+    let dock = dock(scene);
+    let at = |o: &str| rests(last, &sym(o)).map(|(p, _)| p);
+    let in_red_slot = dock.start.keys().find(|d| at(d).as_deref() == Some(dock.red_slot.as_str())).cloned();
+    let kind = name.trim_end_matches(|c: char| c == '_' || c.is_ascii_digit());
+    let discarded = at(&dock.red_drive).as_deref() == Some("discard-bin");
+    let ok = match kind {
+        "remove_red_drive" => discarded,
+        "replace_red_with_green" => {
+            discarded && in_red_slot.is_some_and(|d| type_of(scene, &dock.start[&d]) == "DockSlot")
+        }
+        "replace_red_with_spare" => {
+            discarded && in_red_slot.is_some_and(|d| type_of(scene, &dock.start[&d]) == "Block")
+        }
+        "swap_red_with_green" => in_red_slot.is_some_and(|d| {
+            let from = &dock.start[&d];
+            type_of(scene, from) == "DockSlot" && at(&dock.red_drive).as_deref() == Some(from.as_str())
+        }),
+        other => return Err(format!("unknown dock task {other}")),
+    };
+    if ok { Ok(()) } else { Err(format!("{kind}: the red drive {} did not end as the task demands", dock.red_drive)) }
+}
+
+/// The letter: every pair of moved blocks keeps the demonstrated relative pose.
+fn letter_outcome(d: &CompiledDomain, im: &Imitation, last: &[Fact]) -> Result<(), String> {
+    let mut demo_at: Vec<Fact> = Vec::new();
+    let mut moved: Vec<Value> = Vec::new();
+    for i in &im.chosen.intentions {
+        assert_eq!(d.domain.tasks[i.task.index()].name.as_str(), "move-object", "a letter is block moves");
+        let a: Vec<Value> = i.args.iter().map(|a| a.clone().expect("known")).collect();
+        demo_at.retain(|f| f.args[0] != a[0]);
+        demo_at.push(Fact { pred: Symbol::intern("at"), args: a.clone().into() });
+        moved.push(a[0].clone());
+    }
+    let (demo_world, new_world) = (world_poses(&demo_at), world_poses(last));
+    let image = |v: &Value| Symbol::intern(&im.matching.pairs[v.to_string().as_str()]);
+    let Value::Sym(first) = &moved[0] else { panic!("a block id") };
+    for b in &moved {
+        let Value::Sym(s) = b else { panic!("a block id") };
+        let demo_rel = demo_world[first].inverse() * demo_world[s];
+        let new_rel = new_world[&image(&moved[0])].inverse() * new_world[&image(b)];
+        let dt = (demo_rel.translation.vector - new_rel.translation.vector).norm();
+        let dr = demo_rel.rotation.angle_to(&new_rel.rotation);
+        if dt > TOLERANCE || dr > TOLERANCE {
+            return Err(format!("{b}: relative pose off by {dt:e} m and {dr:e} rad"));
+        }
+    }
+    Ok(())
+}
+
+fn run(d: &CompiledDomain, demo: &Demo, scene: &Scene) -> Imitation {
+    imitation::imitate(d, &demo.obs, &demo.scene, scene, &planner::Options::default()).expect("imitate")
+}
+
+/// Checks one trial; returns its summary line.
+fn trial(d: &CompiledDomain, name: &str, demo: &Demo, scene: &Scene) -> String {
+    let im = run(d, demo, scene);
+    assert_eq!(im.outcome.status, Status::Found, "{name}: no plan");
+    let states = replay(d, scene, &im);
+    let plan = &im.outcome.plans[0];
+    for t in &plan.trees {
+        achieved(d, t, &states).unwrap_or_else(|e| panic!("{name}: {e}"));
+    }
+    let last = states.last().expect("a final state");
+    let outcome = if name.len() <= 2 { letter_outcome(d, &im, last) } else { dock_outcome(name, scene, last) };
+    outcome.unwrap_or_else(|e| panic!("{name}: {e}"));
+    let arms = |n: f64| plan.actions.iter().filter(|a| a.args.first() == Some(&Value::Float(n))).count();
+    format!(
+        "{} intentions, {} actions ({} left, {} right)",
+        im.intentions.len(),
+        plan.actions.len(),
+        arms(1.0),
+        arms(2.0)
+    )
+}
+
+#[test]
+fn imitation_succeeds_in_44_new_scenes() {
+    let Some(dir) = common::corpora("baxter") else { return };
+    let d = common::domain("domains/baxter.htn");
+    let mut summary = String::new();
+    for name in DEMOS {
+        let demo = load_demo(&dir, &d, name);
+        assert!(demo.json["ground_truth"].is_array());
+        for seed in SEEDS {
+            let scene = generate::new_scene(&demo.scene, seed);
+            let line = trial(&d, name, &demo, &scene);
+            summary.push_str(&format!("{name} seed {seed}: {line}\n"));
+        }
+    }
+    assert_eq!(summary.lines().count(), 44);
+    insta::assert_snapshot!(summary);
+}
+
+fn without(places: &[&str], scene: &Scene) -> Places {
+    Places::Some(scene.objects.iter().map(|o| o.id.clone()).filter(|id| !places.contains(&id.as_str())).collect())
+}
+
+#[test]
+fn an_arm_that_cannot_reach_is_replaced_by_the_other_or_by_a_hand_off() {
+    let Some(dir) = common::corpora("baxter") else { return };
+    let d = common::domain("domains/baxter.htn");
+    let demo = load_demo(&dir, &d, "remove_red_drive_1");
+    let mut scene = generate::new_scene(&demo.scene, 7);
+    let red = dock(&scene);
+    let grasps = |im: &Imitation, arm: f64| {
+        im.outcome.plans[0]
+            .actions
+            .iter()
+            .any(|a| a.args.first() == Some(&Value::Float(arm)) && a.args.get(1) == Some(&sym(&red.red_drive)))
+    };
+
+    // The left arm, which the planner tries first, cannot reach the red drive's slot.
+    scene.reach.left = without(&[&red.red_slot], &scene);
+    let im = run(&d, &demo, &scene);
+    trial(&d, "remove_red_drive_1", &demo, &scene);
+    assert!(grasps(&im, 2.0) && !grasps(&im, 1.0), "the right arm takes the drive");
+
+    // Nor can the right arm reach the bin: one arm takes the drive, the other throws it away.
+    scene.reach.right = without(&["discard-bin"], &scene);
+    let im = run(&d, &demo, &scene);
+    trial(&d, "remove_red_drive_1", &demo, &scene);
+    let plan = &im.outcome.plans[0];
+    let names: Vec<&str> = plan.actions.iter().map(|a| d.domain.tasks[a.task.index()].name.as_str()).collect();
+    assert!(names.contains(&"!hand-off"), "{names:?}");
+    assert!(grasps(&im, 2.0), "the right arm takes the drive");
+
+    // With neither arm reaching the bin there is no plan, and the failure says where.
+    scene.reach.left = without(&["discard-bin"], &scene);
+    let im = run(&d, &demo, &scene);
+    assert_eq!(im.outcome.status, Status::NoPlan);
+}
+
+#[test]
+fn a_missing_counterpart_is_named() {
+    let Some(dir) = common::corpora("baxter") else { return };
+    let d = common::domain("domains/baxter.htn");
+    let demo = load_demo(&dir, &d, "remove_red_drive_1");
+    let mut scene = generate::new_scene(&demo.scene, 1);
+    scene.objects.retain(|o| o.kind != "Cartridge");
+    let err = imitation::imitate(&d, &demo.obs, &demo.scene, &scene, &planner::Options::default()).unwrap_err();
+    assert!(err.to_string().contains("demo object `c4` (type Cartridge)"), "{err}");
+}
+
+#[test]
+fn imitate_from_the_command_line() {
+    let Some(dir) = common::corpora("baxter") else { return };
+    let demo = dir.join("demo_replace_red_with_spare_1.json");
+    let demo = demo.to_str().expect("path");
+    let tmp = std::env::temp_dir().join(format!("htnc-imitate-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).expect("temp dir");
+    let scene_path = tmp.join("scene.json");
+    let scene = common::htnc(&["scene", demo, "--seed", "3"]);
+    assert_eq!(scene.code, 0, "{}", scene.stderr);
+    std::fs::write(&scene_path, &scene.stdout).expect("write scene");
+    let run =
+        common::htnc(&["imitate", "domains/baxter.htn", demo, scene_path.to_str().expect("path"), "--format", "json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let json: serde_json::Value = serde_json::from_str(&run.stdout).expect("JSON");
+    assert_eq!(json["status"], "found");
+    for key in ["matching", "intentions"] {
+        assert!(json.get(key).is_some(), "{key}");
+    }
+    assert!(json["plan"]["actions"].as_array().is_some_and(|a| a.len() == 14), "{}", json["plan"]);
+    assert_eq!(json["plan"]["tree"]["children"].as_array().map(Vec::len), Some(6));
+    let spare = json["matching"]["c5"].as_str().expect("the spare is matched");
+    let parsed = Scene::from_json(&scene.stdout).expect("scene");
+    assert_eq!(type_of(&parsed, parsed.object(spare).and_then(|o| o.parent.as_deref()).expect("a place")), "Block");
+    let text = common::htnc(&["imitate", "domains/baxter.htn", demo, scene_path.to_str().expect("path")]);
+    assert!(text.stdout.contains(&format!("c5 -> {spare}")), "{}", text.stdout);
+    let dot =
+        common::htnc(&["imitate", "domains/baxter.htn", demo, scene_path.to_str().expect("path"), "--format", "dot"]);
+    assert!(dot.stdout.contains("cluster_plan"), "{}", dot.stdout);
+
+    std::fs::write(&scene_path, r#"{"objects": [{"id": "a", "type": "Block", "parent": "nowhere"}]}"#).expect("write");
+    let bad = common::htnc(&["imitate", "domains/baxter.htn", demo, scene_path.to_str().expect("path")]);
+    assert_eq!(bad.code, 1);
+    assert!(bad.stderr.contains("parent `nowhere`, which is not an object of the scene"), "{}", bad.stderr);
+    std::fs::remove_dir_all(&tmp).ok();
+}
+
+/// The demonstration's steps again, with objects renamed as given.
+fn repeated(json: &serde_json::Value, renames: &[(&str, &str)]) -> serde_json::Value {
+    let steps = json["steps"].as_array().expect("steps");
+    let mut again = serde_json::to_string(steps).expect("JSON");
+    for (from, to) in renames {
+        again = again.replace(&format!("\"{from}\""), &format!("\"{to}\""));
+    }
+    let again: Vec<serde_json::Value> = serde_json::from_str(&again).expect("JSON");
+    serde_json::json!({"name": "twice", "steps": steps.iter().chain(&again).collect::<Vec<_>>()})
+}
+
+#[test]
+fn a_learned_skill_explains_a_longer_demonstration() {
+    let Some(dir) = common::corpora("baxter") else { return };
+    let tmp = std::env::temp_dir().join(format!("htnc-learn-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).expect("temp dir");
+    let learned = tmp.join("baxter-learned.htn");
+    let demo = dir.join("demo_remove_red_drive_1.json");
+    let run = common::htnc(&[
+        "learn",
+        "domains/baxter.htn",
+        demo.to_str().expect("path"),
+        "--name",
+        "service-dock",
+        "-o",
+        learned.to_str().expect("path"),
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let text = std::fs::read_to_string(&learned).expect("learned domain");
+    let original = std::fs::read_to_string(common::root().join("domains/baxter.htn")).expect("domain");
+    assert!(text.contains("(:method (service-dock"), "the skill's method");
+    let close = original.rfind("))").expect("the item list's end");
+    assert!(text.starts_with(&original[..close]) && text.ends_with(&original[close..]), "the original text is kept");
+    let d = common::compile("baxter-learned.htn", &text);
+
+    // The old demonstrations are explained as before ...
+    let one = load_demo(&dir, &d, "remove_red_drive_1");
+    let e = common::explain(&d, &one.obs, htnc::explain::Parsimony::MinCardinality);
+    assert_eq!(e.counts.cardinality, Some(1), "the demonstration is now one skill");
+
+    // ... and the same service done twice, on another drive, is the skill twice.
+    let json = repeated(&one.json, &[("c4", "c3"), ("dock-body_8_2", "dock-body_7_2")]);
+    let obs = smile::observations(&json, &d.domain).expect("observations");
+    let e = common::explain(&d, &obs, htnc::explain::Parsimony::MinCardinality);
+    assert_eq!(e.counts.cardinality, Some(2));
+    let skill = d.domain.task(Symbol::intern("service-dock")).expect("the skill");
+    let twice = e.covers.iter().any(|c| c.iter().all(|&r| e.table.node(r).intention.task == skill));
+    assert!(twice, "a minimum-cardinality cover is the skill twice");
+    let second = e
+        .covers
+        .iter()
+        .flatten()
+        .map(|&r| &e.table.node(r).intention)
+        .find(|i| i.task == skill && i.args.iter().any(|a| a.as_ref() == Some(&sym("c3"))));
+    assert!(second.is_some(), "the second service is about drive c3");
+
+    // A name that is taken is refused, and nothing is written.
+    let taken = common::htnc(&[
+        "learn",
+        "domains/baxter.htn",
+        demo.to_str().expect("path"),
+        "--name",
+        "discard-object",
+        "-o",
+        tmp.join("no.htn").to_str().expect("path"),
+    ]);
+    assert_eq!(taken.code, 1);
+    assert!(taken.stderr.contains("already has a task named `discard-object`"), "{}", taken.stderr);
+    assert!(!tmp.join("no.htn").exists());
+    std::fs::remove_dir_all(&tmp).ok();
+}
