@@ -329,13 +329,12 @@ fn repeated(json: &serde_json::Value, renames: &[(&str, &str)]) -> serde_json::V
     serde_json::json!({"name": "twice", "steps": steps.iter().chain(&again).collect::<Vec<_>>()})
 }
 
-#[test]
-fn a_learned_skill_explains_a_longer_demonstration() {
-    let Some(dir) = common::corpora("baxter") else { return };
-    let tmp = std::env::temp_dir().join(format!("htnc-learn-{}", std::process::id()));
+/// `htnc learn` on a demonstration, then the skill explains the demonstration alone and the
+/// demonstration done twice (the second time on the objects `renames` gives).
+fn learn_round_trip(demo: &std::path::Path, renames: &[(&str, &str)], second_object: &str) {
+    let tmp = std::env::temp_dir().join(format!("htnc-learn-{}-{}", std::process::id(), renames.len()));
     std::fs::create_dir_all(&tmp).expect("temp dir");
     let learned = tmp.join("baxter-learned.htn");
-    let demo = dir.join("demo_remove_red_drive_1.json");
     let run = common::htnc(&[
         "learn",
         "domains/baxter.htn",
@@ -353,26 +352,24 @@ fn a_learned_skill_explains_a_longer_demonstration() {
     assert!(text.starts_with(&original[..close]) && text.ends_with(&original[close..]), "the original text is kept");
     let d = common::compile("baxter-learned.htn", &text);
 
-    // The old demonstrations are explained as before ...
-    let one = load_demo(&dir, &d, "remove_red_drive_1");
-    let e = common::explain(&d, &one.obs, htnc::explain::Parsimony::MinCardinality);
+    // The demonstration is now one skill ...
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(demo).expect("demo")).expect("JSON");
+    let obs = smile::observations(&json, &d.domain).expect("observations");
+    let e = common::explain(&d, &obs, htnc::explain::Parsimony::MinCardinality);
     assert_eq!(e.counts.cardinality, Some(1), "the demonstration is now one skill");
 
-    // ... and the same service done twice, on another drive, is the skill twice.
-    let json = repeated(&one.json, &[("c4", "c3"), ("dock-body_8_2", "dock-body_7_2")]);
+    // ... and the same service done twice, on other objects, is the skill twice.
+    let json = repeated(&json, renames);
     let obs = smile::observations(&json, &d.domain).expect("observations");
     let e = common::explain(&d, &obs, htnc::explain::Parsimony::MinCardinality);
     assert_eq!(e.counts.cardinality, Some(2));
     let skill = d.domain.task(Symbol::intern("service-dock")).expect("the skill");
     let twice = e.covers.iter().any(|c| c.iter().all(|&r| e.table.node(r).intention.task == skill));
     assert!(twice, "a minimum-cardinality cover is the skill twice");
-    let second = e
-        .covers
-        .iter()
-        .flatten()
-        .map(|&r| &e.table.node(r).intention)
-        .find(|i| i.task == skill && i.args.iter().any(|a| a.as_ref() == Some(&sym("c3"))));
-    assert!(second.is_some(), "the second service is about drive c3");
+    let second = e.covers.iter().flatten().map(|&r| &e.table.node(r).intention).find(|i| {
+        i.task == skill && i.args.iter().any(|a| a.as_ref() == Some(&sym(second_object)))
+    });
+    assert!(second.is_some(), "the second service is about {second_object}");
 
     // A name that is taken is refused, and nothing is written.
     let taken = common::htnc(&[
@@ -388,4 +385,28 @@ fn a_learned_skill_explains_a_longer_demonstration() {
     assert!(taken.stderr.contains("already has a task named `discard-object`"), "{}", taken.stderr);
     assert!(!tmp.join("no.htn").exists());
     std::fs::remove_dir_all(&tmp).ok();
+}
+
+#[test]
+fn a_learned_skill_explains_a_longer_demonstration() {
+    let Some(dir) = common::corpora("baxter") else { return };
+    learn_round_trip(&dir.join("demo_remove_red_drive_1.json"), &[("c4", "c3"), ("dock-body_8_2", "dock-body_7_2")], "c3");
+}
+
+/// The bundled demonstration (a small dock of our own) and scene: no corpus needed.
+#[test]
+fn the_bundled_demonstration_is_imitated_and_learned() {
+    let d = common::domain("domains/baxter.htn");
+    let path = common::root().join("examples/dock-demo.json");
+    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("demo")).expect("JSON");
+    let demo = Demo {
+        obs: smile::observations(&json, &d.domain).expect("observations"),
+        scene: demo::scene(&json).expect("demo scene"),
+        json,
+    };
+    let scene = Scene::from_json(&std::fs::read_to_string(common::root().join("examples/dock-scene.json")).expect("scene"))
+        .expect("scene");
+    let line = trial(&d, "replace_red_with_spare_0", &demo, &scene);
+    assert_eq!(line, "6 intentions, 14 actions (6 left, 8 right)");
+    learn_round_trip(&path, &[("c2", "c1"), ("dock-body_2_1", "dock-body_1_1"), ("dock-body_2_2", "dock-body_1_2")], "c1");
 }
