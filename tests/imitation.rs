@@ -366,9 +366,12 @@ fn learn_round_trip(demo: &std::path::Path, renames: &[(&str, &str)], second_obj
     let skill = d.domain.task(Symbol::intern("service-dock")).expect("the skill");
     let twice = e.covers.iter().any(|c| c.iter().all(|&r| e.table.node(r).intention.task == skill));
     assert!(twice, "a minimum-cardinality cover is the skill twice");
-    let second = e.covers.iter().flatten().map(|&r| &e.table.node(r).intention).find(|i| {
-        i.task == skill && i.args.iter().any(|a| a.as_ref() == Some(&sym(second_object)))
-    });
+    let second = e
+        .covers
+        .iter()
+        .flatten()
+        .map(|&r| &e.table.node(r).intention)
+        .find(|i| i.task == skill && i.args.iter().any(|a| a.as_ref() == Some(&sym(second_object))));
     assert!(second.is_some(), "the second service is about {second_object}");
 
     // A name that is taken is refused, and nothing is written.
@@ -390,7 +393,11 @@ fn learn_round_trip(demo: &std::path::Path, renames: &[(&str, &str)], second_obj
 #[test]
 fn a_learned_skill_explains_a_longer_demonstration() {
     let Some(dir) = common::corpora("baxter") else { return };
-    learn_round_trip(&dir.join("demo_remove_red_drive_1.json"), &[("c4", "c3"), ("dock-body_8_2", "dock-body_7_2")], "c3");
+    learn_round_trip(
+        &dir.join("demo_remove_red_drive_1.json"),
+        &[("c4", "c3"), ("dock-body_8_2", "dock-body_7_2")],
+        "c3",
+    );
 }
 
 /// The bundled demonstration (a small dock of our own) and scene: no corpus needed.
@@ -404,9 +411,14 @@ fn the_bundled_demonstration_is_imitated_and_learned() {
         scene: demo::scene(&json).expect("demo scene"),
         json,
     };
-    let scene = Scene::from_json(&std::fs::read_to_string(common::root().join("examples/dock-scene.json")).expect("scene"))
-        .expect("scene");
+    let scene =
+        Scene::from_json(&std::fs::read_to_string(common::root().join("examples/dock-scene.json")).expect("scene"))
+            .expect("scene");
     let line = trial(&d, "replace_red_with_spare_0", &demo, &scene);
     assert_eq!(line, "6 intentions, 14 actions (6 left, 8 right)");
-    learn_round_trip(&path, &[("c2", "c1"), ("dock-body_2_1", "dock-body_1_1"), ("dock-body_2_2", "dock-body_1_2")], "c1");
+    learn_round_trip(
+        &path,
+        &[("c2", "c1"), ("dock-body_2_1", "dock-body_1_1"), ("dock-body_2_2", "dock-body_1_2")],
+        "c1",
+    );
 }
