@@ -387,6 +387,10 @@ fn learn_round_trip(demo: &std::path::Path, renames: &[(&str, &str)], second_obj
     assert_eq!(taken.code, 1);
     assert!(taken.stderr.contains("already has a task named `discard-object`"), "{}", taken.stderr);
     assert!(!tmp.join("no.htn").exists());
+    let bad =
+        common::htnc(&["learn", "domains/baxter.htn", demo.to_str().expect("path"), "--name", "(x", "-o", "no.htn"]);
+    assert_eq!(bad.code, 1);
+    assert!(bad.stderr.contains("`(x` cannot name a compound task"), "{}", bad.stderr);
     std::fs::remove_dir_all(&tmp).ok();
 }
 

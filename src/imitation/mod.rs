@@ -98,6 +98,13 @@ pub enum ImitationError {
     #[error(transparent)]
     #[diagnostic(transparent)]
     Plan(#[from] PlanError),
+    /// The skill's name cannot name a compound task.
+    #[error("`{0}` cannot name a compound task")]
+    #[diagnostic(
+        code(htnc::imitation::skill_syntax),
+        help("use a symbol without spaces, parentheses, quotes or `;`, not starting with `!` or `?`")
+    )]
+    SkillSyntax(String),
     /// The skill's name is taken.
     #[error("the domain already has a task named `{0}`")]
     #[diagnostic(code(htnc::imitation::skill_name), help("choose another --name"))]
@@ -311,8 +318,11 @@ pub fn learn(d: &CompiledDomain, text: &str, obs: &Observations, name: &str) -> 
     {
         return Err(ImitationError::SkillName(skill));
     }
-    if skill.starts_with('!') || skill.is_empty() || skill.chars().any(|c| c.is_whitespace() || "()\";".contains(c)) {
-        return Err(ImitationError::SkillName(format!("{skill}` is not a compound-task name; `")));
+    if skill.is_empty()
+        || skill.starts_with(['!', '?', ':'])
+        || skill.chars().any(|c| c.is_whitespace() || "()\";".contains(c))
+    {
+        return Err(ImitationError::SkillSyntax(skill));
     }
     let chosen = choose_cover(d, obs)?;
     let method = skill_method(d, &skill, &chosen.intentions, &demo_objects(d, obs))?;
