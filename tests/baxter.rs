@@ -6,26 +6,12 @@ mod common;
 
 use htnc::explain::{Parsimony, smile};
 
-const TABLE_I: [(&str, usize, u128, u128); 11] = [
-    ("remove_red_drive_1", 7, 4, 2),
-    ("remove_red_drive_2", 10, 4, 2),
-    ("replace_red_with_green_1", 15, 8, 2),
-    ("replace_red_with_green_2", 15, 8, 2),
-    ("replace_red_with_spare_1", 14, 8, 2),
-    ("replace_red_with_spare_2", 14, 8, 2),
-    ("swap_red_with_green_1", 16, 2, 1),
-    ("swap_red_with_green_2", 16, 2, 1),
-    ("il", 24, 256, 1),
-    ("ai", 30, 1024, 1),
-    ("um", 39, 8192, 1),
-];
-
 #[test]
 fn table_i_and_the_ground_truth() {
     let Some(dir) = common::corpora("baxter") else { return };
     let d = common::domain("domains/baxter.htn");
     assert_eq!(d.causes.max_len, 3);
-    for (demo, n, tl, mc) in TABLE_I {
+    for (demo, n, tl, mc) in common::BAXTER_TABLE_I {
         let path = dir.join(format!("demo_{demo}.json"));
         let text = std::fs::read_to_string(&path).expect("demo");
         let json: serde_json::Value = serde_json::from_str(&text).expect("JSON");

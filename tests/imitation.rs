@@ -13,19 +13,6 @@ use htnc::ir::{Fact, Symbol, Value};
 use htnc::planner::{self, Status};
 use htnc::tree::Tree;
 
-const DEMOS: [&str; 11] = [
-    "remove_red_drive_1",
-    "remove_red_drive_2",
-    "replace_red_with_green_1",
-    "replace_red_with_green_2",
-    "replace_red_with_spare_1",
-    "replace_red_with_spare_2",
-    "swap_red_with_green_1",
-    "swap_red_with_green_2",
-    "il",
-    "ai",
-    "um",
-];
 const SEEDS: [u64; 4] = [1, 2, 3, 4];
 /// How close (metres, radians) the letters' relative poses must come to the demonstration's.
 const TOLERANCE: f64 = 1e-6;
@@ -37,7 +24,11 @@ struct Demo {
 }
 
 fn load_demo(dir: &std::path::Path, d: &CompiledDomain, name: &str) -> Demo {
-    let text = std::fs::read_to_string(dir.join(format!("demo_{name}.json"))).expect("demo");
+    read_demo(&dir.join(format!("demo_{name}.json")), d)
+}
+
+fn read_demo(path: &std::path::Path, d: &CompiledDomain) -> Demo {
+    let text = std::fs::read_to_string(path).expect("demo");
     let json: serde_json::Value = serde_json::from_str(&text).expect("JSON");
     let obs = smile::observations(&json, &d.domain).expect("observations");
     let scene = demo::scene(&json).expect("demo scene");
@@ -218,7 +209,7 @@ fn imitation_succeeds_in_44_new_scenes() {
     let Some(dir) = common::corpora("baxter") else { return };
     let d = common::domain("domains/baxter.htn");
     let mut summary = String::new();
-    for name in DEMOS {
+    for (name, ..) in common::BAXTER_TABLE_I {
         let demo = load_demo(&dir, &d, name);
         assert!(demo.json["ground_truth"].is_array());
         for seed in SEEDS {
@@ -409,12 +400,7 @@ fn a_learned_skill_explains_a_longer_demonstration() {
 fn the_bundled_demonstration_is_imitated_and_learned() {
     let d = common::domain("domains/baxter.htn");
     let path = common::root().join("examples/dock-demo.json");
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).expect("demo")).expect("JSON");
-    let demo = Demo {
-        obs: smile::observations(&json, &d.domain).expect("observations"),
-        scene: demo::scene(&json).expect("demo scene"),
-        json,
-    };
+    let demo = read_demo(&path, &d);
     let scene =
         Scene::from_json(&std::fs::read_to_string(common::root().join("examples/dock-scene.json")).expect("scene"))
             .expect("scene");

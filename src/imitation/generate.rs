@@ -25,6 +25,11 @@ fn fresh_ids(rng: &mut ChaCha8Rng, prefix: &str, n: usize) -> Vec<String> {
     ids
 }
 
+/// A pose's `R` and `t` as JSON arrays, as relations write them.
+fn pose_json(pose: &Pose) -> (serde_json::Value, serde_json::Value) {
+    (serde_json::json!(pose.r), serde_json::json!(pose.t))
+}
+
 fn small_pose(rng: &mut ChaCha8Rng, spread: f64) -> Pose {
     Pose::planar(
         rng.random_range(-0.05..0.05),
@@ -138,7 +143,7 @@ fn dock(demo: &Scene, rng: &mut ChaCha8Rng) -> Scene {
     objects.shuffle(rng);
     let drawer_id = "drawer".to_string();
     let target = |mode: &str, pose: Pose| {
-        let (r, t) = (serde_json::to_value(pose.r).expect("numbers"), serde_json::to_value(pose.t).expect("numbers"));
+        let (r, t) = pose_json(&pose);
         vec![drawer_id.clone().into(), mode.into(), case.clone().into(), r, t]
     };
     let open = Pose::planar(0.0, rng.random_range(3.4..3.9), rng.random_range(-0.05..0.05), 0.025);
@@ -150,7 +155,7 @@ fn dock(demo: &Scene, rng: &mut ChaCha8Rng) -> Scene {
         rng.random_range(6.0..8.0),
     );
     let spot = |place: &str, pose: Pose| {
-        let (r, t) = (serde_json::to_value(pose.r).expect("numbers"), serde_json::to_value(pose.t).expect("numbers"));
+        let (r, t) = pose_json(&pose);
         vec!["free-spot".into(), place.into(), r, t]
     };
     let mut relations = vec![

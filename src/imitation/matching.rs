@@ -70,17 +70,6 @@ fn assign(rows: &[usize], cols: &[usize], weight: &mut dyn FnMut(usize, usize) -
     (total, pairs)
 }
 
-fn children(scene: &Scene) -> Vec<Vec<usize>> {
-    let index: HashMap<&str, usize> = scene.objects.iter().enumerate().map(|(i, o)| (o.id.as_str(), i)).collect();
-    let mut out = vec![Vec::new(); scene.objects.len()];
-    for (i, o) in scene.objects.iter().enumerate() {
-        if let Some(&p) = o.parent.as_deref().and_then(|p| index.get(p)) {
-            out[p].push(i);
-        }
-    }
-    out
-}
-
 impl Matcher<'_> {
     fn similarity(&mut self, a: usize, b: usize) -> i64 {
         if let Some(&s) = self.memo.get(&(a, b)) {
@@ -119,8 +108,8 @@ pub fn match_scenes(demo: &Scene, scene: &Scene, manipulated: &HashSet<String>) 
         demo,
         scene,
         manipulated,
-        demo_children: children(demo),
-        scene_children: children(scene),
+        demo_children: demo.child_lists(),
+        scene_children: scene.child_lists(),
         memo: HashMap::new(),
     };
     let (ra, rb) = (demo.children(None), scene.children(None));

@@ -191,6 +191,11 @@ fn intention_text(d: &CompiledDomain, i: &Intention) -> String {
     crate::output::trees::intention_text(&d.domain, i)
 }
 
+/// Whether a symbol names an object of the demonstration (in its states or its scene).
+fn is_demo_object(s: Symbol, objects: &HashSet<Symbol>, demo: &Scene) -> bool {
+    objects.contains(&s) || demo.object(s.as_str()).is_some()
+}
+
 /// Replaces matched demo objects in each intention; a demo object without counterpart fails.
 pub fn substitute(
     d: &CompiledDomain,
@@ -206,16 +211,14 @@ pub fn substitute(
                 .args
                 .iter()
                 .map(|a| match a {
-                    Some(Value::Sym(s)) if objects.contains(s) || demo.object(s.as_str()).is_some() => {
-                        match matching.pairs.get(s.as_str()) {
-                            Some(to) => Ok(Some(Value::sym(to))),
-                            None => Err(ImitationError::MissingCounterpart {
-                                object: s.to_string(),
-                                kind: demo.object(s.as_str()).map_or("unknown".to_string(), |o| o.kind.clone()),
-                                intention: intention_text(d, i),
-                            }),
-                        }
-                    }
+                    Some(Value::Sym(s)) if is_demo_object(*s, objects, demo) => match matching.pairs.get(s.as_str()) {
+                        Some(to) => Ok(Some(Value::sym(to))),
+                        None => Err(ImitationError::MissingCounterpart {
+                            object: s.to_string(),
+                            kind: demo.object(s.as_str()).map_or("unknown".to_string(), |o| o.kind.clone()),
+                            intention: intention_text(d, i),
+                        }),
+                    },
                     Some(v) => Ok(Some(v.clone())),
                     None => Err(ImitationError::UnknownArgument { intention: intention_text(d, i) }),
                 })
@@ -249,7 +252,7 @@ pub fn imitate(
         .iter()
         .flat_map(|i| i.args.iter().flatten())
         .filter_map(|a| match a {
-            Value::Sym(s) if objects.contains(s) || demo.object(s.as_str()).is_some() => Some(s.to_string()),
+            Value::Sym(s) if is_demo_object(*s, &objects, demo) => Some(s.to_string()),
             _ => None,
         })
         .collect();

@@ -221,7 +221,19 @@ impl Scene {
         self.objects.iter().find(|o| o.id == id)
     }
 
-    /// Ids of the objects whose parent is `id` (`None`: the roots), in order.
+    /// For each object (by index), the indices of its children, in order.
+    pub fn child_lists(&self) -> Vec<Vec<usize>> {
+        let index: HashMap<&str, usize> = self.objects.iter().enumerate().map(|(i, o)| (o.id.as_str(), i)).collect();
+        let mut out = vec![Vec::new(); self.objects.len()];
+        for (i, o) in self.objects.iter().enumerate() {
+            if let Some(&p) = o.parent.as_deref().and_then(|p| index.get(p)) {
+                out[p].push(i);
+            }
+        }
+        out
+    }
+
+    /// Indices of the objects whose parent is `id` (`None`: the roots), in order.
     pub fn children(&self, id: Option<&str>) -> Vec<usize> {
         (0..self.objects.len()).filter(|&i| self.objects[i].parent.as_deref() == id).collect()
     }

@@ -178,3 +178,18 @@ pub fn monroe_facts(common: &[serde_json::Value], session: &serde_json::Value) -
         })
         .collect()
 }
+
+/// The SMILE demonstrations with N, TL and MC as copct gives them (the paper's Table I).
+pub const BAXTER_TABLE_I: [(&str, usize, u128, u128); 11] = [
+    ("remove_red_drive_1", 7, 4, 2),
+    ("remove_red_drive_2", 10, 4, 2),
+    ("replace_red_with_green_1", 15, 8, 2),
+    ("replace_red_with_green_2", 15, 8, 2),
+    ("replace_red_with_spare_1", 14, 8, 2),
+    ("replace_red_with_spare_2", 14, 8, 2),
+    ("swap_red_with_green_1", 16, 2, 1),
+    ("swap_red_with_green_2", 16, 2, 1),
+    ("il", 24, 256, 1),
+    ("ai", 30, 1024, 1),
+    ("um", 39, 8192, 1),
+];
