@@ -10,6 +10,7 @@
 use std::time::Instant;
 
 use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
 
 use super::table::{Cx, Interrupted, Node, NodeId, Table};
 
@@ -75,15 +76,18 @@ impl Objective {
     }
 }
 
+/// At most M-1 roots, inline for the usual small M.
+type Window = SmallVec<[NodeId; 4]>;
+
 /// One search state.
 #[derive(Clone, Debug)]
 pub struct State {
     /// Observations before this position are covered.
     pub pos: u32,
     /// Roots that may still form a window with the next ones.
-    window: Box<[NodeId]>,
-    /// Admissible next roots and the states they lead to (only ones that reach the end).
-    pub next: Vec<(NodeId, u32)>,
+    window: Window,
+    /// Where its edges lie in `Graph::edges`.
+    edges: std::ops::Range<u32>,
     /// Number of top-level completions from here.
     pub count: u128,
     best: [i64; 5],
@@ -95,12 +99,20 @@ pub struct State {
 pub struct Graph {
     /// States; 0 is the start.
     pub states: Vec<State>,
-    /// Per position, states by window (looked up by slice, without allocating a key).
-    index: Vec<FxHashMap<Box<[NodeId]>, u32>>,
+    /// Every state's edges, one state's after another: (next root, state it leads to).
+    edges: Vec<(NodeId, u32)>,
+    /// States by position followed by window (looked up by slice, without allocating a key).
+    index: FxHashMap<SmallVec<[NodeId; 5]>, u32>,
     n: u32,
 }
 
 impl Graph {
+    /// The admissible next roots of a state and the states they lead to (only ones that
+    /// reach the end).
+    pub fn next(&self, state: &State) -> &[(NodeId, u32)] {
+        &self.edges[state.edges.start as usize..state.edges.end as usize]
+    }
+
     /// Number of top-level covers.
     pub fn count(&self) -> u128 {
         self.states.first().map_or(0, |s| s.count)
@@ -117,7 +129,7 @@ impl Graph {
         let mut state = 0u32;
         for root in cover {
             let Some(s) = self.states.get(state as usize) else { return false };
-            match s.next.iter().find(|(r, _)| r == root) {
+            match self.next(s).iter().find(|(r, _)| r == root) {
                 Some(&(_, t)) => state = t,
                 None => return false,
             }
@@ -154,7 +166,7 @@ impl Iterator for CoverIter<'_> {
                 self.path.pop();
                 return Some(cover);
             }
-            let Some(&(root, t)) = state.next.get(*i) else {
+            let Some(&(root, t)) = self.graph.next(state).get(*i) else {
                 self.stack.pop();
                 self.path.pop();
                 continue;
@@ -179,7 +191,13 @@ impl Iterator for CoverIter<'_> {
 /// Builds the state graph from the complete table.
 pub fn build(cx: &Cx<'_>, table: &Table, deadline: Option<Instant>) -> Result<Graph, Interrupted> {
     let n = cx.obs.len();
-    let graph = Graph { n: n as u32, index: vec![FxHashMap::default(); n + 1], ..Graph::default() };
+    // Like the table, the graph holds a few states and edges per observation.
+    let graph = Graph {
+        n: n as u32,
+        states: Vec::with_capacity(4 * n + 1),
+        edges: Vec::with_capacity(4 * n),
+        index: FxHashMap::with_capacity_and_hasher(4 * n + 1, Default::default()),
+    };
     let mut solver = Solver { cx, table, deadline, graph, ticks: 0 };
     solver.solve(0, &[])?;
     Ok(solver.graph)
@@ -195,7 +213,8 @@ struct Solver<'a, 'c> {
 
 impl Solver<'_, '_> {
     fn solve(&mut self, pos: u32, window: &[NodeId]) -> Result<u32, Interrupted> {
-        if let Some(&id) = self.graph.index[pos as usize].get(window) {
+        let key: SmallVec<[NodeId; 5]> = [pos].iter().chain(window).copied().collect();
+        if let Some(&id) = self.graph.index.get(key.as_slice()) {
             return Ok(id);
         }
         self.ticks += 1;
@@ -207,17 +226,17 @@ impl Solver<'_, '_> {
         self.graph.states.push(State {
             pos,
             window: window.into(),
-            next: Vec::new(),
+            edges: 0..0,
             count: u128::from(terminal),
             best: OBJECTIVES.map(|o| if terminal { o.identity() } else { 0 }),
             best_count: [u128::from(terminal); 5],
         });
-        self.graph.index[pos as usize].insert(window.into(), id);
+        self.graph.index.insert(key, id);
         if terminal {
             return Ok(id);
         }
         let keep = self.cx.causes.max_len.saturating_sub(1);
-        let mut next = Vec::new();
+        let mut next: SmallVec<[(NodeId, u32); 8]> = SmallVec::new();
         let mut count = 0u128;
         let mut best = [0i64; 5];
         let mut best_count = [0u128; 5];
@@ -226,7 +245,7 @@ impl Solver<'_, '_> {
             if self.mid_level(window, root) {
                 continue;
             }
-            let mut w: smallvec::SmallVec<[NodeId; 8]> = window.iter().copied().chain([root]).collect();
+            let mut w: Window = window.iter().copied().chain([root]).collect();
             if w.len() > keep {
                 w.drain(..w.len() - keep);
             }
@@ -249,8 +268,10 @@ impl Solver<'_, '_> {
             count = count.saturating_add(sub.count);
             next.push((root, t));
         }
+        let start = self.graph.edges.len() as u32;
+        self.graph.edges.extend(next);
         let state = &mut self.graph.states[id as usize];
-        state.next = next;
+        state.edges = start..self.graph.edges.len() as u32;
         state.count = count;
         state.best = best;
         state.best_count = best_count;

@@ -11,10 +11,11 @@ use std::ops::ControlFlow;
 use std::time::Instant;
 
 use rustc_hash::{FxHashMap, FxHashSet};
+use smallvec::SmallVec;
 
 use super::Observations;
 use crate::causes::{CauseEntry, Causes, Prefix};
-use crate::ir::{Domain, TaskTemplate, Term, Value};
+use crate::ir::{Domain, TaskId, TaskTemplate, Term, Value};
 use crate::logic::{Env, EvalError, Evaluator, Flow, State, Stop};
 pub use crate::tree::Intention;
 
@@ -32,7 +33,8 @@ pub struct Node {
     pub end: u32,
     /// The ways it causes its span; empty for an observation itself. The first one only uses
     /// nodes created before this one, so following first derivations always terminates.
-    pub derivations: Vec<Derivation>,
+    /// Most nodes have exactly one, kept inline.
+    pub derivations: SmallVec<[Derivation; 1]>,
     /// Tree statistics for the parsimony criteria.
     pub stats: Stats,
 }
@@ -42,11 +44,14 @@ pub struct Node {
 pub struct Derivation {
     /// Index into `Causes::entries`.
     pub entry: u32,
-    /// The children, in order.
-    pub children: Box<[NodeId]>,
+    /// The children, in order (at most M, usually few enough to stay inline).
+    pub children: Children,
     /// Arguments of the entry's elided (empty) children, in the entry's order.
     pub empty: Box<[Args]>,
 }
+
+/// A child sequence of a derivation.
+pub type Children = SmallVec<[NodeId; 4]>;
 
 /// Arguments of an intention.
 pub type Args = Box<[Option<Value>]>;
@@ -85,17 +90,20 @@ pub struct Table {
     pub nodes: Vec<Node>,
     /// Nodes by start position, in creation order.
     pub by_start: Vec<Vec<NodeId>>,
-    index: FxHashMap<NodeKey, NodeId>,
+    /// Nodes by task and span. Hashing these alone is cheap (arguments may be matrices) and
+    /// needs no copy of the intention; nodes of one task over one span are few.
+    index: FxHashMap<(TaskId, u32, u32), SmallVec<[NodeId; 1]>>,
     /// Every child sequence that has a cause. Phase 1 examines every contiguous sequence of
     /// nodes whose names some method's subtasks spell, so a window of roots has a cause
     /// exactly when it is in here.
-    caused: FxHashSet<Box<[NodeId]>>,
+    caused: FxHashSet<Children>,
 }
 
 impl Table {
     /// The node of an intention over a span, if any.
     pub fn find(&self, intention: &Intention, start: u32, end: u32) -> Option<NodeId> {
-        self.index.get(&NodeKey(intention.clone(), start, end)).copied()
+        let ids = self.index.get(&(intention.task, start, end))?;
+        ids.iter().copied().find(|&id| self.nodes[id as usize].intention == *intention)
     }
 
     /// The node.
@@ -142,25 +150,29 @@ pub struct Cx<'a> {
 /// Builds the table; when interrupted, also says why (the table then holds what was found).
 pub fn build(cx: &Cx<'_>, budget: Budget) -> (Table, Option<Interrupted>) {
     let n = cx.obs.len();
+    // Tables of the bundled domains hold a few nodes per observation: start with room for
+    // that instead of growing from nothing.
+    let room = 4 * n;
     let mut table = Table {
-        nodes: Vec::new(),
+        nodes: Vec::with_capacity(room),
         by_start: vec![Vec::new(); n + 1],
-        index: FxHashMap::default(),
-        caused: FxHashSet::default(),
+        index: FxHashMap::with_capacity_and_hasher(room, Default::default()),
+        caused: FxHashSet::with_capacity_and_hasher(room, Default::default()),
     };
     let mut env = Env::new();
     let mut found = Vec::new();
     let mut ticks = 0u32;
+    let mut current: Vec<NodeId> = Vec::new();
+    let mut chosen = Vec::new();
     for j in (0..n).rev() {
         for k in j + 1..=n {
-            let mut current: Vec<NodeId> = Vec::new();
+            current.clear();
             if k == j + 1 {
                 let w = &cx.obs.actions[j];
                 let intention = Intention { task: w.task, args: w.args.iter().cloned().map(Some).collect() };
                 current.push(insert(&mut table, intention, j as u32, k as u32, None));
             }
             // Combinations of two or more children, all from complete shorter spans.
-            let mut chosen = Vec::new();
             let walk = combinations(
                 cx,
                 &mut table,
@@ -281,32 +293,14 @@ fn derive(
     Ok(())
 }
 
-/// A node's identity: its intention and span. Hashing the task and the span alone is cheap
-/// (arguments may be matrices), and nodes of one task over one span are few.
-#[derive(Clone, Debug, PartialEq, Eq)]
-struct NodeKey(Intention, u32, u32);
-
-impl std::hash::Hash for NodeKey {
-    fn hash<H: std::hash::Hasher>(&self, state: &mut H) {
-        (self.0.task, self.1, self.2).hash(state);
-    }
-}
-
 fn insert(table: &mut Table, intention: Intention, start: u32, end: u32, derivation: Option<Derivation>) -> NodeId {
-    let key = NodeKey(intention, start, end);
-    let id = match table.index.get(&key) {
-        Some(&id) => id,
+    let id = match table.find(&intention, start, end) {
+        Some(id) => id,
         None => {
             let id = table.nodes.len() as NodeId;
-            table.nodes.push(Node {
-                intention: key.0.clone(),
-                start,
-                end,
-                derivations: Vec::new(),
-                stats: Stats::LEAF,
-            });
+            table.index.entry((intention.task, start, end)).or_default().push(id);
+            table.nodes.push(Node { intention, start, end, derivations: SmallVec::new(), stats: Stats::LEAF });
             table.by_start[start as usize].push(id);
-            table.index.insert(key, id);
             id
         }
     };
