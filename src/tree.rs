@@ -8,9 +8,12 @@ use crate::ir::{TaskId, Value};
 pub struct Intention {
     /// The task.
     pub task: TaskId,
-    /// Its arguments.
-    pub args: Box<[Option<Value>]>,
+    /// Its arguments (kept inline up to four: tables hold many intentions, most of them short).
+    pub args: IntentionArgs,
 }
+
+/// The arguments of an intention.
+pub type IntentionArgs = smallvec::SmallVec<[Option<Value>; 4]>;
 
 /// A decomposition tree: a plan's, or an explanation's covering tree.
 #[derive(Clone, Debug, PartialEq)]

@@ -173,11 +173,7 @@ pub fn score(domain: &Domain, causes: &Causes, common: &[Fact], s: &Session, tim
     let n = obs.len() as u32;
     let roots: Vec<_> = e
         .table
-        .by_start
-        .first()
-        .map_or(&[][..], |v| v.as_slice())
-        .iter()
-        .copied()
+        .starting_at(0)
         .filter(|&r| e.table.node(r).end == n && agrees(&e.table.node(r).intention, &goal))
         .collect();
     out.truth_in_top_level = roots.iter().any(|&r| graph.contains(&[r]));

@@ -213,7 +213,9 @@ struct Solver<'a, 'c> {
 
 impl Solver<'_, '_> {
     fn solve(&mut self, pos: u32, window: &[NodeId]) -> Result<u32, Interrupted> {
-        let key: SmallVec<[NodeId; 5]> = [pos].iter().chain(window).copied().collect();
+        let mut key: SmallVec<[NodeId; 5]> = SmallVec::new();
+        key.push(pos);
+        key.extend_from_slice(window);
         if let Some(&id) = self.graph.index.get(key.as_slice()) {
             return Ok(id);
         }
@@ -225,7 +227,7 @@ impl Solver<'_, '_> {
         let terminal = pos == self.graph.n;
         self.graph.states.push(State {
             pos,
-            window: window.into(),
+            window: Window::from_slice(window),
             edges: 0..0,
             count: u128::from(terminal),
             best: OBJECTIVES.map(|o| if terminal { o.identity() } else { 0 }),
@@ -240,14 +242,15 @@ impl Solver<'_, '_> {
         let mut count = 0u128;
         let mut best = [0i64; 5];
         let mut best_count = [0u128; 5];
-        for i in 0..self.table.by_start[pos as usize].len() {
-            let root = self.table.by_start[pos as usize][i];
+        for root in self.table.starting_at(pos as usize) {
             if self.mid_level(window, root) {
                 continue;
             }
-            let mut w: Window = window.iter().copied().chain([root]).collect();
-            if w.len() > keep {
-                w.drain(..w.len() - keep);
+            // The last `keep` of the window and the new root.
+            let mut w = Window::new();
+            if keep > 0 {
+                w.extend_from_slice(&window[(window.len() + 1).saturating_sub(keep)..]);
+                w.push(root);
             }
             let end = self.table.node(root).end;
             let t = self.solve(end, &w)?;
@@ -293,7 +296,8 @@ impl Solver<'_, '_> {
             if at.is_none_or(|p| self.cx.causes.entries_at(p).is_empty()) {
                 continue;
             }
-            let seq: Vec<NodeId> = window[start..].iter().copied().chain([root]).collect();
+            let mut seq: SmallVec<[NodeId; 8]> = SmallVec::from_slice(&window[start..]);
+            seq.push(root);
             if self.table.has_cause(&seq) {
                 return true;
             }

@@ -7,7 +7,7 @@
 //! nothing new appears. Child sequences are enumerated by walking the CAUSES prefix trie, so a
 //! sequence that starts like no child list of any method is never extended.
 
-use std::ops::ControlFlow;
+use std::ops::{ControlFlow, Range};
 use std::time::Instant;
 
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -17,7 +17,7 @@ use super::Observations;
 use crate::causes::{CauseEntry, Causes, Prefix};
 use crate::ir::{Domain, TaskId, TaskTemplate, Term, Value};
 use crate::logic::{Env, EvalError, Evaluator, Flow, State, Stop};
-pub use crate::tree::Intention;
+pub use crate::tree::{Intention, IntentionArgs};
 
 /// Index of a node in the table.
 pub type NodeId = u32;
@@ -60,7 +60,7 @@ pub type Args = Box<[Option<Value>]>;
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Parent {
     /// The parent's arguments.
-    pub args: Args,
+    pub args: IntentionArgs,
     /// Arguments of the elided children.
     pub empty: Box<[Args]>,
 }
@@ -88,8 +88,9 @@ impl Stats {
 pub struct Table {
     /// Every node.
     pub nodes: Vec<Node>,
-    /// Nodes by start position, in creation order.
-    pub by_start: Vec<Vec<NodeId>>,
+    /// Nodes by start position, in creation order. Spans are completed by descending start,
+    /// so the nodes starting at one position are a run of consecutive ids.
+    by_start: Vec<Range<NodeId>>,
     /// Nodes by task and span. Hashing these alone is cheap (arguments may be matrices) and
     /// needs no copy of the intention; nodes of one task over one span are few.
     index: FxHashMap<(TaskId, u32, u32), SmallVec<[NodeId; 1]>>,
@@ -104,6 +105,11 @@ impl Table {
     pub fn find(&self, intention: &Intention, start: u32, end: u32) -> Option<NodeId> {
         let ids = self.index.get(&(intention.task, start, end))?;
         ids.iter().copied().find(|&id| self.nodes[id as usize].intention == *intention)
+    }
+
+    /// The nodes starting at an observation position (none past the end), in creation order.
+    pub fn starting_at(&self, pos: usize) -> Range<NodeId> {
+        self.by_start.get(pos).cloned().unwrap_or_default()
     }
 
     /// The node.
@@ -155,7 +161,7 @@ pub fn build(cx: &Cx<'_>, budget: Budget) -> (Table, Option<Interrupted>) {
     let room = 4 * n;
     let mut table = Table {
         nodes: Vec::with_capacity(room),
-        by_start: vec![Vec::new(); n + 1],
+        by_start: vec![0..0; n + 1],
         index: FxHashMap::with_capacity_and_hasher(room, Default::default()),
         caused: FxHashSet::with_capacity_and_hasher(room, Default::default()),
     };
@@ -165,6 +171,8 @@ pub fn build(cx: &Cx<'_>, budget: Budget) -> (Table, Option<Interrupted>) {
     let mut current: Vec<NodeId> = Vec::new();
     let mut chosen = Vec::new();
     for j in (0..n).rev() {
+        let first = table.nodes.len() as NodeId;
+        table.by_start[j] = first..first;
         for k in j + 1..=n {
             current.clear();
             if k == j + 1 {
@@ -240,10 +248,9 @@ fn combinations(
     if *ticks % 1024 == 0 && budget.deadline.is_some_and(|d| Instant::now() > d) {
         return Err(Interrupted::TimedOut);
     }
-    // Index-based: the list of nodes at `p` does not change while span `[j, k)` is built,
-    // except at `p == j`, where only nodes ending at `k` are added, and those are skipped.
-    for i in 0..table.by_start[p].len() {
-        let child = table.by_start[p][i];
+    // The nodes at `p` do not change while span `[j, k)` is built, except at `p == j`, where
+    // only nodes ending at `k` are added, and those are skipped.
+    for child in table.starting_at(p) {
         let node = table.node(child);
         let end = node.end as usize;
         // A single child spanning the whole span is a unary cause, closed over separately.
@@ -276,12 +283,12 @@ fn derive(
     parents(cx, table, env, entry, children, j, k, found).map_err(Interrupted::Eval)?;
     let parent = cx.causes.entries[entry as usize].parent;
     if !found.is_empty() && !table.caused.contains(children) {
-        table.caused.insert(children.into());
+        table.caused.insert(Children::from_slice(children));
     }
     for found in found.drain(..) {
         let intention = Intention { task: parent, args: found.args };
         let before = table.nodes.len();
-        let derivation = Derivation { entry, children: children.into(), empty: found.empty };
+        let derivation = Derivation { entry, children: Children::from_slice(children), empty: found.empty };
         let id = insert(table, intention, j as u32, k as u32, Some(derivation));
         if table.nodes.len() > before {
             current.push(id);
@@ -300,7 +307,9 @@ fn insert(table: &mut Table, intention: Intention, start: u32, end: u32, derivat
             let id = table.nodes.len() as NodeId;
             table.index.entry((intention.task, start, end)).or_default().push(id);
             table.nodes.push(Node { intention, start, end, derivations: SmallVec::new(), stats: Stats::LEAF });
-            table.by_start[start as usize].push(id);
+            // Only the span being completed gains nodes: its start's run grows at the end.
+            debug_assert_eq!(table.by_start[start as usize].end, id);
+            table.by_start[start as usize].end = id + 1;
             id
         }
     };
@@ -366,7 +375,7 @@ fn parents(
                 }
             }
             elided(cx, env, e, &child_starts, k, base, 0, &mut |env| {
-                let mut args = Vec::with_capacity(method.head.len());
+                let mut args = IntentionArgs::with_capacity(method.head.len());
                 for t in method.head.iter() {
                     match eval.try_value(env, t, base) {
                         Ok(v) => args.push(v),
@@ -383,7 +392,7 @@ fn parents(
                 match earlier_branch_holds(&eval, env, e, &args) {
                     Ok(true) => {}
                     Ok(false) => {
-                        let parent = Parent { args: args.into(), empty: empty.into() };
+                        let parent = Parent { args, empty: empty.into() };
                         if !out.contains(&parent) {
                             out.push(parent);
                         }

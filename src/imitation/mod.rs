@@ -222,7 +222,7 @@ pub fn substitute(
                     Some(v) => Ok(Some(v.clone())),
                     None => Err(ImitationError::UnknownArgument { intention: intention_text(d, i) }),
                 })
-                .collect::<Result<Box<[_]>, _>>()?;
+                .collect::<Result<_, _>>()?;
             Ok(Intention { task: i.task, args })
         })
         .collect()

@@ -127,7 +127,7 @@ impl<'a> Evaluator<'a> {
     /// Calls a hook on the values of its arguments.
     pub fn call(&self, env: &Env, call: &HookCall, base: usize) -> Result<Value, EvalError> {
         let hook = &self.domain.hooks[call.hook.index()];
-        let mut args = Vec::with_capacity(call.args.len());
+        let mut args: SmallVec<[Value; 4]> = SmallVec::with_capacity(call.args.len());
         for a in call.args.iter() {
             match self.resolve(env, a, base)? {
                 Resolved::Val(v) => args.push(v),
@@ -266,7 +266,7 @@ impl<'a> Evaluator<'a> {
 
     fn atom(&self, env: &mut Env, atom: &Atom, base: usize, depth: usize, k: &mut dyn FnMut(&mut Env) -> Flow) -> Flow {
         // Literals rarely have more than a few arguments: keep them off the heap.
-        let mut args: SmallVec<[Resolved; 4]> = SmallVec::with_capacity(atom.args.len());
+        let mut args: SmallVec<[Resolved; 6]> = SmallVec::with_capacity(atom.args.len());
         for t in atom.args.iter() {
             match self.resolve(env, t, base) {
                 Ok(r) => args.push(r),
@@ -276,7 +276,7 @@ impl<'a> Evaluator<'a> {
         let facts = self.state.facts_of(atom.pred);
         if args.iter().all(|a| matches!(a, Resolved::Val(_))) {
             // Ground: one hash lookup instead of a scan.
-            let ground: SmallVec<[Value; 4]> = args
+            let ground: SmallVec<[Value; 6]> = args
                 .iter()
                 .map(|a| match a {
                     Resolved::Val(v) => v.clone(),

@@ -41,9 +41,10 @@ pub fn recovered(d: &CompiledDomain, obs: &Observations, trees: &[Tree]) {
             let graph = e.graph.as_ref().expect("complete explanation");
             let top = graph.contains(&[node]);
             let n = obs.len() as u32;
-            let under = e.table.by_start[0]
-                .iter()
-                .any(|&r| e.table.node(r).end == n && graph.contains(&[r]) && reaches(&e.table, r, node));
+            let under = e
+                .table
+                .starting_at(0)
+                .any(|r| e.table.node(r).end == n && graph.contains(&[r]) && reaches(&e.table, r, node));
             assert!(top || under, "planned task {task:?} is neither a top-level cover nor under one");
         }
     }
@@ -87,7 +88,9 @@ pub fn derivable(d: &CompiledDomain, table: &Table, tree: &Tree) -> bool {
                     && der.children.iter().zip(&kept).all(|(&c, k)| same(table, c, k) && derivable(d, table, k))
                     && der.empty.len() == empty.len()
                     && der.empty.iter().zip(entry.elided.iter()).zip(&empty).all(|((args, (_, template)), t)| match t {
-                        Tree::Task { task, .. } => agrees(&Intention { task: template.task, args: args.clone() }, task),
+                        Tree::Task { task, .. } => {
+                            agrees(&Intention { task: template.task, args: args.iter().cloned().collect() }, task)
+                        }
                         Tree::Action { .. } => false,
                     })
             })
@@ -98,7 +101,7 @@ pub fn derivable(d: &CompiledDomain, table: &Table, tree: &Tree) -> bool {
 /// The node over this span whose intention agrees with `task` (an argument EXPLAIN left
 /// unknown agrees with any value).
 fn find(table: &Table, task: &Intention, start: u32, end: u32) -> Option<NodeId> {
-    table.by_start[start as usize].iter().copied().find(|&n| {
+    table.starting_at(start as usize).find(|&n| {
         let node = table.node(n);
         node.end == end && agrees(&node.intention, task)
     })
