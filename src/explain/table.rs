@@ -159,153 +159,156 @@ pub fn build(cx: &Cx<'_>, budget: Budget) -> (Table, Option<Interrupted>) {
     // Tables of the bundled domains hold a few nodes per observation: start with room for
     // that instead of growing from nothing.
     let room = 4 * n;
-    let mut table = Table {
+    let table = Table {
         nodes: Vec::with_capacity(room),
         by_start: vec![0..0; n + 1],
         index: FxHashMap::with_capacity_and_hasher(room, Default::default()),
         caused: FxHashSet::with_capacity_and_hasher(room, Default::default()),
     };
-    let mut env = Env::new();
-    let mut found = Vec::new();
-    let mut ticks = 0u32;
-    let mut current: Vec<NodeId> = Vec::new();
-    let mut chosen = Vec::new();
-    for j in (0..n).rev() {
-        let first = table.nodes.len() as NodeId;
-        table.by_start[j] = first..first;
-        for k in j + 1..=n {
-            current.clear();
-            if k == j + 1 {
-                let w = &cx.obs.actions[j];
-                let intention = Intention { task: w.task, args: w.args.iter().cloned().map(Some).collect() };
-                current.push(insert(&mut table, intention, j as u32, k as u32, None));
-            }
-            // Combinations of two or more children, all from complete shorter spans.
-            let walk = combinations(
-                cx,
-                &mut table,
-                &mut env,
-                &mut found,
-                &mut current,
-                &mut chosen,
-                j,
-                j,
-                k,
-                cx.causes.root(),
-                &mut ticks,
-                budget,
-            );
-            if let Err(e) = walk {
-                return (table, Some(e));
-            }
-            // Single-child causes within the span, until nothing new appears.
-            let mut i = 0;
-            while i < current.len() {
-                let child = current[i];
-                i += 1;
-                let Some(prefix) = cx.causes.step(cx.causes.root(), table.node(child).intention.task) else { continue };
-                for &entry in cx.causes.entries_at(prefix) {
-                    if let Err(e) =
-                        derive(cx, &mut table, &mut env, &mut found, &mut current, entry, &[child], j, k, budget)
-                    {
-                        return (table, Some(e));
+    let mut builder = Builder {
+        cx,
+        table,
+        budget,
+        env: Env::new(),
+        found: Vec::new(),
+        current: Vec::new(),
+        chosen: Vec::new(),
+        ticks: 0,
+        j: 0,
+        k: 0,
+    };
+    let interrupted = builder.run().err();
+    let mut table = builder.table;
+    if interrupted.is_none() {
+        compute_stats(&mut table);
+    }
+    (table, interrupted)
+}
+
+/// Phase 1 in progress: the table so far, the span `[j, k)` being completed, and buffers
+/// reused from span to span.
+struct Builder<'a, 'c> {
+    cx: &'a Cx<'c>,
+    table: Table,
+    budget: Budget,
+    env: Env,
+    /// Parents found for one child sequence.
+    found: Vec<Parent>,
+    /// Nodes of the current span, for the closure over single-child causes.
+    current: Vec<NodeId>,
+    /// The child sequence being extended.
+    chosen: Vec<NodeId>,
+    ticks: u32,
+    j: usize,
+    k: usize,
+}
+
+impl Builder<'_, '_> {
+    fn run(&mut self) -> Result<(), Interrupted> {
+        let (cx, n) = (self.cx, self.cx.obs.len());
+        for j in (0..n).rev() {
+            let first = self.table.nodes.len() as NodeId;
+            self.table.by_start[j] = first..first;
+            for k in j + 1..=n {
+                (self.j, self.k) = (j, k);
+                self.current.clear();
+                if k == j + 1 {
+                    let w = &cx.obs.actions[j];
+                    let intention = Intention { task: w.task, args: w.args.iter().cloned().map(Some).collect() };
+                    let id = insert(&mut self.table, intention, j as u32, k as u32, None);
+                    self.current.push(id);
+                }
+                // Combinations of two or more children, all from complete shorter spans.
+                self.combinations(j, cx.causes.root())?;
+                // Single-child causes within the span, until nothing new appears.
+                let mut i = 0;
+                while i < self.current.len() {
+                    let child = self.current[i];
+                    i += 1;
+                    let task = self.table.node(child).intention.task;
+                    let Some(prefix) = cx.causes.step(cx.causes.root(), task) else { continue };
+                    for &entry in cx.causes.entries_at(prefix) {
+                        self.derive(entry, &[child])?;
                     }
                 }
             }
         }
+        Ok(())
     }
-    compute_stats(&mut table);
-    (table, None)
-}
 
-#[allow(clippy::too_many_arguments)]
-fn combinations(
-    cx: &Cx<'_>,
-    table: &mut Table,
-    env: &mut Env,
-    found: &mut Vec<Parent>,
-    current: &mut Vec<NodeId>,
-    chosen: &mut Vec<NodeId>,
-    j: usize,
-    p: usize,
-    k: usize,
-    prefix: Prefix,
-    ticks: &mut u32,
-    budget: Budget,
-) -> Result<(), Interrupted> {
-    if p == k {
-        if chosen.len() >= 2 {
-            for &entry in cx.causes.entries_at(prefix) {
-                derive(cx, table, env, found, current, entry, chosen, j, k, budget)?;
+    /// Extends `chosen`, which covers `[j, p)`, by every node starting at `p` that the CAUSES
+    /// trie allows after `prefix`, deriving parents once the span is covered.
+    fn combinations(&mut self, p: usize, prefix: Prefix) -> Result<(), Interrupted> {
+        let (cx, j, k) = (self.cx, self.j, self.k);
+        if p == k {
+            if self.chosen.len() >= 2 {
+                // `derive` reads the children while it changes the table: lend them out.
+                let children = std::mem::take(&mut self.chosen);
+                let derived = cx.causes.entries_at(prefix).iter().try_for_each(|&entry| self.derive(entry, &children));
+                self.chosen = children;
+                derived?;
+            }
+            return Ok(());
+        }
+        if self.chosen.len() == cx.causes.max_len || !cx.causes.extends(prefix) {
+            return Ok(());
+        }
+        self.ticks += 1;
+        if self.ticks % 1024 == 0 && self.budget.deadline.is_some_and(|d| Instant::now() > d) {
+            return Err(Interrupted::TimedOut);
+        }
+        // The nodes at `p` do not change while span `[j, k)` is built, except at `p == j`, where
+        // only nodes ending at `k` are added, and those are skipped.
+        for child in self.table.starting_at(p) {
+            let node = self.table.node(child);
+            let end = node.end as usize;
+            // A single child spanning the whole span is a unary cause, closed over separately.
+            if end > k || (p == j && end == k) {
+                continue;
+            }
+            let Some(next) = cx.causes.step(prefix, node.intention.task) else { continue };
+            self.chosen.push(child);
+            let r = self.combinations(end, next);
+            self.chosen.pop();
+            r?;
+        }
+        Ok(())
+    }
+
+    /// Adds the parents a CAUSES entry yields for these children over the current span.
+    fn derive(&mut self, entry: u32, children: &[NodeId]) -> Result<(), Interrupted> {
+        let (cx, j, k) = (self.cx, self.j, self.k);
+        self.found.clear();
+        parents(cx, &self.table, &mut self.env, entry, children, j, k, &mut self.found).map_err(Interrupted::Eval)?;
+        let parent = cx.causes.entries[entry as usize].parent;
+        let table = &mut self.table;
+        if !self.found.is_empty() && !table.caused.contains(children) {
+            table.caused.insert(Children::from_slice(children));
+        }
+        for found in self.found.drain(..) {
+            let intention = Intention { task: parent, args: found.args };
+            let before = table.nodes.len();
+            let derivation = Derivation { entry, children: Children::from_slice(children), empty: found.empty };
+            let id = insert(table, intention, j as u32, k as u32, Some(derivation));
+            if table.nodes.len() > before {
+                self.current.push(id);
+                if table.nodes.len() > self.budget.max_nodes {
+                    return Err(Interrupted::TooLarge);
+                }
             }
         }
-        return Ok(());
+        Ok(())
     }
-    if chosen.len() == cx.causes.max_len || !cx.causes.extends(prefix) {
-        return Ok(());
-    }
-    *ticks += 1;
-    if *ticks % 1024 == 0 && budget.deadline.is_some_and(|d| Instant::now() > d) {
-        return Err(Interrupted::TimedOut);
-    }
-    // The nodes at `p` do not change while span `[j, k)` is built, except at `p == j`, where
-    // only nodes ending at `k` are added, and those are skipped.
-    for child in table.starting_at(p) {
-        let node = table.node(child);
-        let end = node.end as usize;
-        // A single child spanning the whole span is a unary cause, closed over separately.
-        if end > k || (p == j && end == k) {
-            continue;
-        }
-        let Some(next) = cx.causes.step(prefix, node.intention.task) else { continue };
-        chosen.push(child);
-        let r = combinations(cx, table, env, found, current, chosen, j, end, k, next, ticks, budget);
-        chosen.pop();
-        r?;
-    }
-    Ok(())
-}
-
-#[allow(clippy::too_many_arguments)]
-fn derive(
-    cx: &Cx<'_>,
-    table: &mut Table,
-    env: &mut Env,
-    found: &mut Vec<Parent>,
-    current: &mut Vec<NodeId>,
-    entry: u32,
-    children: &[NodeId],
-    j: usize,
-    k: usize,
-    budget: Budget,
-) -> Result<(), Interrupted> {
-    found.clear();
-    parents(cx, table, env, entry, children, j, k, found).map_err(Interrupted::Eval)?;
-    let parent = cx.causes.entries[entry as usize].parent;
-    if !found.is_empty() && !table.caused.contains(children) {
-        table.caused.insert(Children::from_slice(children));
-    }
-    for found in found.drain(..) {
-        let intention = Intention { task: parent, args: found.args };
-        let before = table.nodes.len();
-        let derivation = Derivation { entry, children: Children::from_slice(children), empty: found.empty };
-        let id = insert(table, intention, j as u32, k as u32, Some(derivation));
-        if table.nodes.len() > before {
-            current.push(id);
-            if table.nodes.len() > budget.max_nodes {
-                return Err(Interrupted::TooLarge);
-            }
-        }
-    }
-    Ok(())
 }
 
 fn insert(table: &mut Table, intention: Intention, start: u32, end: u32, derivation: Option<Derivation>) -> NodeId {
-    let id = match table.find(&intention, start, end) {
+    // One lookup: the node's slot in the index, then a comparison with the few nodes there.
+    let ids = table.index.entry((intention.task, start, end)).or_default();
+    let id = match ids.iter().copied().find(|&id| table.nodes[id as usize].intention == intention) {
         Some(id) => id,
         None => {
             let id = table.nodes.len() as NodeId;
-            table.index.entry((intention.task, start, end)).or_default().push(id);
+            ids.push(id);
             table.nodes.push(Node { intention, start, end, derivations: SmallVec::new(), stats: Stats::LEAF });
             // Only the span being completed gains nodes: its start's run grows at the end.
             debug_assert_eq!(table.by_start[start as usize].end, id);
