@@ -21,7 +21,7 @@ pub fn matrix(v: &Value) -> Result<DMatrix<f64>, HookError> {
             let rows: Vec<&[Value]> = rows
                 .iter()
                 .map(|r| match r {
-                    Value::List(r) => Ok(r.as_ref()),
+                    Value::List(r) => Ok(r.as_slice()),
                     other => Err(HookError(format!(
                         "expected a row (a list of numbers), got the {} `{other}`",
                         other.type_name()

@@ -17,8 +17,9 @@ pub enum Value {
     Float(f64),
     /// A truth value (what a test hook returns).
     Bool(bool),
-    /// A list (vectors and matrices arrive as nested lists).
-    List(Arc<[Value]>),
+    /// A list (vectors and matrices arrive as nested lists). Behind one thin pointer, so that
+    /// a value is two words: values are copied into every binding and intention.
+    List(Arc<Vec<Value>>),
     /// A matrix; vectors are one-column matrices.
     Matrix(Arc<nalgebra::DMatrix<f64>>),
     /// A rigid-body pose (rotation and translation).

@@ -274,7 +274,9 @@ impl<'a> Evaluator<'a> {
             }
         }
         let facts = self.state.facts_of(atom.pred);
-        if args.iter().all(|a| matches!(a, Resolved::Val(_))) {
+        if facts.is_empty() {
+            // Only axioms can prove it (no copies of the arguments for a lookup).
+        } else if args.iter().all(|a| matches!(a, Resolved::Val(_))) {
             // Ground: one hash lookup instead of a scan.
             let ground: SmallVec<[Value; 6]> = args
                 .iter()
