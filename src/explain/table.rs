@@ -353,7 +353,7 @@ fn parents(
                 (_, None) => {}
                 (Term::Call(_), Some(v)) => deferred.push((t, v)),
                 (t, Some(v)) => {
-                    if !eval.unify_with(env, t, base, v)? {
+                    if !eval.unify_in_fresh_frame(env, t, base, v)? {
                         ok = false;
                         break 'unify;
                     }
@@ -374,7 +374,7 @@ fn parents(
                 match eval.value(env, t, base) {
                     Ok(x) if x == **v => {}
                     Ok(_) => return ControlFlow::Continue(()),
-                    Err(err) => return ControlFlow::Break(Stop::Error(err)),
+                    Err(err) => return Stop::fail(err),
                 }
             }
             elided(cx, env, e, &child_starts, k, base, 0, &mut |env| {
@@ -382,14 +382,14 @@ fn parents(
                 for t in method.head.iter() {
                     match eval.try_value(env, t, base) {
                         Ok(v) => args.push(v),
-                        Err(err) => return ControlFlow::Break(Stop::Error(err)),
+                        Err(err) => return Stop::fail(err),
                     }
                 }
                 let mut empty = Vec::with_capacity(e.elided.len());
                 for (_, template) in e.elided.iter() {
                     match template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>() {
                         Ok(a) => empty.push(a),
-                        Err(err) => return ControlFlow::Break(Stop::Error(err)),
+                        Err(err) => return Stop::fail(err),
                     }
                 }
                 match earlier_branch_holds(&eval, env, e, &args) {
@@ -400,13 +400,13 @@ fn parents(
                             out.push(parent);
                         }
                     }
-                    Err(err) => return ControlFlow::Break(Stop::Error(err)),
+                    Err(err) => return Stop::fail(err),
                 }
                 ControlFlow::Continue(())
             })
         });
         if let ControlFlow::Break(Stop::Error(err)) = flow {
-            result = Err(err);
+            result = Err(*err);
         }
     }
     env.undo(mark);
@@ -432,7 +432,7 @@ fn earlier_branch_holds(
     let mut head_ok = true;
     for (t, a) in method.head.iter().zip(args) {
         if let Some(v) = a {
-            match eval.unify_with(env, t, base, v) {
+            match eval.unify_in_fresh_frame(env, t, base, v) {
                 Ok(true) => {}
                 Ok(false) => head_ok = false,
                 Err(err) => result = Err(err),
@@ -506,7 +506,7 @@ pub fn empty(
             match eval.unify(env, h, base, a, caller) {
                 Ok(true) => {}
                 Ok(false) => head_ok = false,
-                Err(err) => flow = ControlFlow::Break(Stop::Error(err)),
+                Err(err) => flow = Stop::fail(err),
             }
         }
         if head_ok && flow.is_continue() {

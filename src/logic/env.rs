@@ -87,6 +87,20 @@ impl Env {
         }
     }
 
+    /// Binds a variable of the newest frame, or compares it with its value, before anything
+    /// in that frame was marked: without a trail entry, since closing the frame discards the
+    /// binding anyway. Head unification binds most variables, so this is the common case.
+    pub fn bind_in_fresh_frame(&mut self, i: usize, v: &Value) -> bool {
+        match &self.cells[i] {
+            Cell::Bound(x) => x == v,
+            Cell::Unbound => {
+                self.cells[i] = Cell::Bound(v.clone());
+                true
+            }
+            Cell::Ref(_) => self.unify_value(i, v),
+        }
+    }
+
     /// Unifies two cells.
     pub fn unify_cells(&mut self, a: usize, b: usize) -> bool {
         let (a, b) = (self.deref(a), self.deref(b));

@@ -20,8 +20,16 @@ pub const MAX_AXIOM_DEPTH: usize = 512;
 pub enum Stop {
     /// The continuation asked to stop (e.g. the first solution was enough).
     Done,
-    /// Evaluation failed.
-    Error(EvalError),
+    /// Evaluation failed. Boxed: every continuation returns a `Flow`, and a small one comes
+    /// back in registers.
+    Error(Box<EvalError>),
+}
+
+impl Stop {
+    /// Stops evaluation with an error.
+    pub fn fail(e: EvalError) -> Flow {
+        ControlFlow::Break(Stop::Error(Box::new(e)))
+    }
 }
 
 /// What a continuation returns.
@@ -62,7 +70,7 @@ impl<'a> Evaluator<'a> {
         match flow {
             ControlFlow::Continue(()) => Ok(false),
             ControlFlow::Break(Stop::Done) => Ok(true),
-            ControlFlow::Break(Stop::Error(e)) => Err(e),
+            ControlFlow::Break(Stop::Error(e)) => Err(*e),
         }
     }
 
@@ -92,6 +100,15 @@ impl<'a> Evaluator<'a> {
             Term::Var(var) => env.unify_value(base + var.0 as usize, v),
             Term::Call(call) => self.call(env, call, base)? == *v,
         })
+    }
+
+    /// Unifies a term of a frame just opened (nothing marked since) with a value: like
+    /// `unify_with`, but the frame's own bindings leave no trail entry.
+    pub fn unify_in_fresh_frame(&self, env: &mut Env, t: &Term, base: usize, v: &Value) -> Result<bool, EvalError> {
+        match t {
+            Term::Var(var) => Ok(env.bind_in_fresh_frame(base + var.0 as usize, v)),
+            _ => self.unify_with(env, t, base, v),
+        }
     }
 
     /// The value of a term if it is bound, `None` if it is an unbound variable.
@@ -205,7 +222,7 @@ impl<'a> Evaluator<'a> {
                 }
                 let (ra, rb) = match (self.resolve(env, a, base), self.resolve(env, b, base)) {
                     (Ok(ra), Ok(rb)) => (ra, rb),
-                    (Err(e), _) | (_, Err(e)) => return ControlFlow::Break(Stop::Error(e)),
+                    (Err(e), _) | (_, Err(e)) => return Stop::fail(e),
                 };
                 let mark = env.mark();
                 let ok = unify_resolved(env, &ra, &rb);
@@ -217,9 +234,9 @@ impl<'a> Evaluator<'a> {
                 let v = match self.resolve(env, term, base) {
                     Ok(Resolved::Val(v)) => v,
                     Ok(Resolved::Var(_)) => {
-                        return ControlFlow::Break(Stop::Error(EvalError::Unbound { span: *span }));
+                        return Stop::fail(EvalError::Unbound { span: *span });
                     }
-                    Err(e) => return ControlFlow::Break(Stop::Error(e)),
+                    Err(e) => return Stop::fail(e),
                 };
                 let mark = env.mark();
                 let flow = if env.unify_value(base + var.0 as usize, &v) { k(env) } else { ControlFlow::Continue(()) };
@@ -238,13 +255,9 @@ impl<'a> Evaluator<'a> {
                 Ok(Value::Bool(false)) => ControlFlow::Continue(()),
                 Ok(other) => {
                     let hook = self.domain.hooks[call.hook.index()].name.to_string();
-                    ControlFlow::Break(Stop::Error(EvalError::NotBoolean {
-                        hook,
-                        span: call.span,
-                        value: other.to_string(),
-                    }))
+                    Stop::fail(EvalError::NotBoolean { hook, span: call.span, value: other.to_string() })
                 }
-                Err(e) => ControlFlow::Break(Stop::Error(e)),
+                Err(e) => Stop::fail(e),
             },
         }
     }
@@ -270,7 +283,7 @@ impl<'a> Evaluator<'a> {
         for t in atom.args.iter() {
             match self.resolve(env, t, base) {
                 Ok(r) => args.push(r),
-                Err(e) => return ControlFlow::Break(Stop::Error(e)),
+                Err(e) => return Stop::fail(e),
             }
         }
         let facts = self.state.facts_of(atom.pred);
@@ -331,12 +344,7 @@ impl<'a> Evaluator<'a> {
     ) -> Flow {
         if depth > MAX_AXIOM_DEPTH {
             let pred = self.domain.predicates[ax.pred.index()].name.to_string();
-            return ControlFlow::Break(Stop::Error(EvalError::AxiomDepth {
-                pred,
-                limit: MAX_AXIOM_DEPTH,
-                span: call.span,
-                axiom: ax.span,
-            }));
+            return Stop::fail(EvalError::AxiomDepth { pred, limit: MAX_AXIOM_DEPTH, span: call.span, axiom: ax.span });
         }
         let mark = env.mark();
         let frame = env.push_frame(ax.vars.len());
@@ -347,10 +355,14 @@ impl<'a> Evaluator<'a> {
                 Err(e) => {
                     env.undo(mark);
                     env.pop_frame(frame);
-                    return ControlFlow::Break(Stop::Error(e));
+                    return Stop::fail(e);
                 }
             };
-            unified = unify_resolved(env, &head, a);
+            unified = match (&head, a) {
+                // A variable of the axiom's new frame takes the caller's value.
+                (Resolved::Var(c), Resolved::Val(v)) if *c >= frame => env.bind_in_fresh_frame(*c, v),
+                _ => unify_resolved(env, &head, a),
+            };
             if !unified {
                 break;
             }

@@ -58,7 +58,7 @@ pub fn effects(domain: &Domain, state: &State, op: OperatorId, args: &[Value]) -
         ControlFlow::Break(Stop::Done)
     });
     if let ControlFlow::Break(Stop::Error(e)) = flow {
-        return Err(e);
+        return Err(*e);
     }
     result.transpose()
 }

@@ -403,13 +403,13 @@ fn reductions_of(
                                 out.push(Reduction { method: m, branch: b, children });
                             }
                         }
-                        Err(e) => return ControlFlow::Break(Stop::Error(e)),
+                        Err(e) => return Stop::fail(e),
                     }
                 }
                 ControlFlow::Continue(())
             });
             if let ControlFlow::Break(Stop::Error(e)) = flow {
-                result = Err(e);
+                result = Err(*e);
                 break;
             }
             if any {
