@@ -28,6 +28,11 @@ impl Env {
         Env::default()
     }
 
+    /// An empty environment with room for this many variables and bindings.
+    pub fn with_capacity(n: usize) -> Env {
+        Env { cells: Vec::with_capacity(n), trail: Vec::with_capacity(n) }
+    }
+
     /// Opens a frame of `n` unbound variables; returns its base.
     pub fn push_frame(&mut self, n: usize) -> usize {
         let base = self.cells.len();
