@@ -137,3 +137,30 @@ impl Env {
         (base..base + n).map(|i| self.value(i).cloned()).collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fresh_frame_bindings_survive_inner_undos_and_go_with_the_frame() {
+        let (a, b) = (Value::sym("a"), Value::sym("b"));
+        let mut env = Env::new();
+        let outer = env.mark();
+        let base = env.push_frame(2);
+        assert!(env.bind_in_fresh_frame(base, &a));
+        // A repeated variable compares with the value it already has.
+        assert!(env.bind_in_fresh_frame(base, &a));
+        assert!(!env.bind_in_fresh_frame(base, &b));
+        // Backtracking inside the frame undoes later bindings only.
+        let inner = env.mark();
+        assert!(env.unify_value(base + 1, &b));
+        env.undo(inner);
+        assert_eq!(env.value(base), Some(&a));
+        assert_eq!(env.value(base + 1), None);
+        env.undo(outer);
+        env.pop_frame(base);
+        let again = env.push_frame(2);
+        assert_eq!(env.value(again), None);
+    }
+}
