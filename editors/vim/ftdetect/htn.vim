@@ -1,0 +1,2 @@
+" htnc domain and problem files.
+autocmd BufRead,BufNewFile *.htn setfiletype htn
