@@ -64,6 +64,41 @@ pub fn render(diagnostic: &dyn Diagnostic, source: &Source, style: Style) -> Str
     out
 }
 
+/// A diagnostic as JSON, for editors and other tools: `file`, `severity` (`error`, `warning`
+/// or `advice`), `code`, `message`, `help` (or null), and `labels`, each with its `message`
+/// and `start`/`end` positions (`offset` in bytes, 1-based `line` and `column`).
+pub fn to_json(diagnostic: &dyn Diagnostic, source: &Source) -> serde_json::Value {
+    let position = |offset: usize| {
+        let (line, column) = source.line_col(offset as u32);
+        serde_json::json!({ "offset": offset, "line": line, "column": column })
+    };
+    let labels: Vec<serde_json::Value> = diagnostic
+        .labels()
+        .into_iter()
+        .flatten()
+        .map(|l| {
+            serde_json::json!({
+                "message": l.label(),
+                "start": position(l.offset()),
+                "end": position(l.offset() + l.len()),
+            })
+        })
+        .collect();
+    let severity = match diagnostic.severity() {
+        Some(miette::Severity::Warning) => "warning",
+        Some(miette::Severity::Advice) => "advice",
+        Some(miette::Severity::Error) | None => "error",
+    };
+    serde_json::json!({
+        "file": source.name,
+        "severity": severity,
+        "code": diagnostic.code().map(|c| c.to_string()),
+        "message": diagnostic.to_string(),
+        "help": diagnostic.help().map(|h| h.to_string()),
+        "labels": labels,
+    })
+}
+
 /// A diagnostic paired with the source it points into.
 struct WithSource<'a> {
     inner: &'a dyn Diagnostic,

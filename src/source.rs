@@ -28,12 +28,16 @@ impl Source {
         &self.text[span.start as usize..span.end as usize]
     }
 
-    /// The 1-based line and column of a byte offset.
+    /// The 1-based line and column (in characters, as editors count) of a byte offset.
     pub fn line_col(&self, offset: u32) -> (usize, usize) {
-        let before = &self.text[..(offset as usize).min(self.text.len())];
+        let mut at = (offset as usize).min(self.text.len());
+        while !self.text.is_char_boundary(at) {
+            at -= 1;
+        }
+        let before = &self.text[..at];
         let line = before.matches('\n').count() + 1;
-        let col = before.rfind('\n').map_or(before.len(), |nl| before.len() - nl - 1) + 1;
-        (line, col)
+        let line_start = before.rfind('\n').map_or(0, |nl| nl + 1);
+        (line, before[line_start..].chars().count() + 1)
     }
 
     /// The source in the form miette renders.
@@ -66,5 +70,21 @@ impl Span {
 impl From<Span> for miette::SourceSpan {
     fn from(span: Span) -> Self {
         miette::SourceSpan::new((span.start as usize).into(), (span.end - span.start) as usize)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Source;
+
+    #[test]
+    fn columns_count_characters_and_lines_start_at_one() {
+        let source = Source::new("t", "(a b)\n(ä ?x)");
+        assert_eq!(source.line_col(0), (1, 1));
+        assert_eq!(source.line_col(3), (1, 4));
+        // `?` is byte 10 of the text but the fourth character of its line.
+        assert_eq!(source.line_col(10), (2, 4));
+        // Inside a multi-byte character: the character's own column.
+        assert_eq!(source.line_col(8), (2, 2));
     }
 }

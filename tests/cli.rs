@@ -53,6 +53,31 @@ fn check_exit_codes() {
 }
 
 #[test]
+fn check_json_gives_every_diagnostic_with_its_positions() {
+    let broken = common::htnc(&["check", "--format", "json", "tests/cases/err/many-errors.htn"]);
+    assert_eq!(broken.code, 1);
+    let report: serde_json::Value = serde_json::from_str(&broken.stdout).expect("JSON on stdout");
+    assert_eq!(report["ok"], false);
+    let text = common::htnc(&["check", "tests/cases/err/many-errors.htn"]);
+    let in_text = text.stderr.matches("htnc::").count();
+    assert_eq!(report["diagnostics"].as_array().expect("diagnostics").len(), in_text, "as many as in text");
+    insta::assert_snapshot!("check__many_errors__json", broken.stdout);
+
+    let warned = common::htnc(&["check", "--format", "json", "tests/cases/err/undefined-predicate.htn"]);
+    assert_eq!(warned.code, 0, "warnings alone do not fail");
+    let report: serde_json::Value = serde_json::from_str(&warned.stdout).expect("JSON");
+    assert_eq!(report["ok"], true);
+    assert_eq!(report["diagnostics"][0]["severity"], "warning");
+
+    let clean = common::htnc(&["check", "--format", "json", "domains/blocks.htn", "examples/blocks-problem.htn"]);
+    assert_eq!(clean.code, 0);
+    let report: serde_json::Value = serde_json::from_str(&clean.stdout).expect("JSON");
+    assert_eq!(report["domains"][0]["name"], "blocks");
+    assert_eq!(report["problems"][0]["domain"], "blocks");
+    assert_eq!(common::htnc(&["check", "--format", "dot", "domains/blocks.htn"]).code, 2);
+}
+
+#[test]
 fn explanations_of_the_bundled_examples() {
     for (name, domain, obs) in [
         ("toy-fig2e", "domains/toy.htn", "examples/toy-fig2e.json"),
