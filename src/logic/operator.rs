@@ -34,7 +34,7 @@ pub fn effects(domain: &Domain, state: &State, op: OperatorId, args: &[Value]) -
     let mut env = Env::new();
     let base = env.push_frame(op.vars.len());
     for (t, v) in op.head.iter().zip(args) {
-        if !eval.unify_with(&mut env, t, base, v)? {
+        if !eval.unify_in_fresh_frame(&mut env, t, base, v)? {
             return Ok(None);
         }
     }
@@ -83,7 +83,7 @@ pub fn failing_conjunct(
         let base = env.push_frame(op.vars.len());
         let mut head_ok = true;
         for (t, v) in op.head.iter().zip(args) {
-            head_ok &= eval.unify_with(&mut env, t, base, v)?;
+            head_ok &= eval.unify_in_fresh_frame(&mut env, t, base, v)?;
         }
         if !head_ok || !eval.holds(&mut env, &prefix, base)? {
             return Ok(Some(n - 1));

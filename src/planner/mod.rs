@@ -382,7 +382,7 @@ fn reductions_of(
     let mut result = Ok(());
     let mut head_ok = true;
     for (t, v) in method.head.iter().zip(task.args.iter()) {
-        match eval.unify_with(env, t, base, v) {
+        match eval.unify_in_fresh_frame(env, t, base, v) {
             Ok(true) => {}
             Ok(false) => head_ok = false,
             Err(e) => result = Err(e),
