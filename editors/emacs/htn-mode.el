@@ -37,7 +37,8 @@
     (,(htn-mode--words '("nil")) 1 font-lock-constant-face)
     ("\\_<\\?_\\(?:\\sw\\|\\s_\\)*" 0 font-lock-comment-face)
     ("\\_<\\?\\(?:\\sw\\|\\s_\\)*" 0 font-lock-variable-name-face)
-    ("\\_<!\\(?:\\sw\\|\\s_\\)+" 0 font-lock-function-name-face))
+    ("\\_<!\\(?:\\sw\\|\\s_\\)+" 0 font-lock-function-name-face)
+    ("\\_<[+-]?[0-9]+\\(?:\\.[0-9]+\\)?\\(?:[eE][+-]?[0-9]+\\)?\\_>" 0 font-lock-constant-face))
   "Highlighting for `htn-mode'.")
 
 ;;;###autoload
