@@ -1,14 +1,13 @@
 //! EXPLAIN speed on the bundled domains: the complete explanation, counts included.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use htnc::Source;
 use htnc::explain::{Options, Parsimony, explain, observations};
-use htnc::{Hooks, Source};
+
+mod common;
 
 fn compiled(path: &str) -> htnc::CompiledDomain {
-    let source = Source::read(std::path::Path::new(path)).expect("domain");
-    let loaded = htnc::load(vec![source], &Hooks::builtin());
-    assert!(!loaded.has_errors());
-    loaded.domains.into_iter().next().expect("domain")
+    common::load(&[path]).domains.into_iter().next().expect("domain")
 }
 
 fn bench(c: &mut Criterion) {
@@ -28,14 +27,7 @@ fn bench(c: &mut Criterion) {
             b.iter(|| explain(&d.domain, &d.causes, &obs, &options).expect("explain"))
         });
     }
-    let dir = std::env::var_os("HTNC_CORPORA")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| "../shared/corpora".into())
-        .join("baxter");
-    if !dir.is_dir() {
-        eprintln!("NOTICE: Baxter corpus not found at {}; skipping the demonstrations", dir.display());
-        return;
-    }
+    let Some(dir) = common::corpus("baxter", "the Baxter demonstrations") else { return };
     let baxter = compiled("domains/baxter.htn");
     for demo in [
         "remove_red_drive_1",

@@ -6,15 +6,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use htnc::ir::{Fact, Network, Symbol, TaskTemplate, Term, Value};
 use htnc::logic::State;
 use htnc::planner::{Options, plan};
-use htnc::{Hooks, Source};
 
-fn compiled(path: &str, extra: &[&str]) -> htnc::Loaded {
-    let mut sources = vec![Source::read(std::path::Path::new(path)).expect("domain")];
-    sources.extend(extra.iter().map(|p| Source::read(std::path::Path::new(p)).expect("problem")));
-    let loaded = htnc::load(sources, &Hooks::builtin());
-    assert!(!loaded.has_errors());
-    loaded
-}
+mod common;
 
 fn facts(items: &[serde_json::Value]) -> Vec<Fact> {
     items
@@ -30,22 +23,15 @@ fn facts(items: &[serde_json::Value]) -> Vec<Fact> {
 }
 
 fn bench(c: &mut Criterion) {
-    let blocks = compiled("domains/blocks.htn", &["examples/blocks-problem.htn"]);
+    let blocks = common::load(&["domains/blocks.htn", "examples/blocks-problem.htn"]);
     let d = &blocks.domains[0].domain;
     let p = &blocks.problems[0].problem;
     c.bench_function("plan/blocks-tower", |b| {
         b.iter(|| plan(d, State::from_facts(d, &p.facts), &p.tasks, &Options::default()).expect("plan"))
     });
 
-    let dir = std::env::var_os("HTNC_CORPORA")
-        .map(std::path::PathBuf::from)
-        .unwrap_or_else(|| "../shared/corpora".into())
-        .join("monroe");
-    if !dir.is_dir() {
-        eprintln!("NOTICE: Monroe corpus not found at {}; skipping plan/monroe-100", dir.display());
-        return;
-    }
-    let monroe = compiled("domains/monroe.htn", &[]);
+    let Some(dir) = common::corpus("monroe", "plan/monroe-100-goals") else { return };
+    let monroe = common::load(&["domains/monroe.htn"]);
     let d = &monroe.domains[0].domain;
     let common: Vec<serde_json::Value> =
         serde_json::from_str(&std::fs::read_to_string(dir.join("common-state.json")).expect("read")).expect("JSON");

@@ -182,8 +182,7 @@ fn random_plans_are_reproducible_and_all_finds_several() {
 
 #[test]
 fn generated_sessions_are_explained_with_their_goal() {
-    let dir = std::env::temp_dir().join(format!("htnc-generate-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let dir = common::scratch("generate");
     let out = dir.join("corpus.jsonl");
     let run = common::htnc(&[
         "generate",

@@ -277,8 +277,7 @@ fn imitate_from_the_command_line() {
     let Some(dir) = common::corpora("baxter") else { return };
     let demo = dir.join("demo_replace_red_with_spare_1.json");
     let demo = demo.to_str().expect("path");
-    let tmp = std::env::temp_dir().join(format!("htnc-imitate-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).expect("temp dir");
+    let tmp = common::scratch("imitate");
     let scene_path = tmp.join("scene.json");
     let scene = common::htnc(&["scene", demo, "--seed", "3"]);
     assert_eq!(scene.code, 0, "{}", scene.stderr);
@@ -323,8 +322,7 @@ fn repeated(json: &serde_json::Value, renames: &[(&str, &str)]) -> serde_json::V
 /// `htnc learn` on a demonstration, then the skill explains the demonstration alone and the
 /// demonstration done twice (the second time on the objects `renames` gives).
 fn learn_round_trip(demo: &std::path::Path, renames: &[(&str, &str)], second_object: &str) {
-    let tmp = std::env::temp_dir().join(format!("htnc-learn-{}-{}", std::process::id(), renames.len()));
-    std::fs::create_dir_all(&tmp).expect("temp dir");
+    let tmp = common::scratch(&format!("learn-{}", renames.len()));
     let learned = tmp.join("baxter-learned.htn");
     let run = common::htnc(&[
         "learn",

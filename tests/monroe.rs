@@ -68,7 +68,7 @@ fn eval_on_the_first_300_sessions() {
 #[test]
 fn eval_report_of_the_first_50_sessions() {
     let Some((corpus, common_state)) = corpus_paths() else { return };
-    let out = std::env::temp_dir().join(format!("htnc-eval-50-{}.json", std::process::id()));
+    let out = common::scratch("eval-50").join("report.json");
     let run = common::htnc(&[
         "eval",
         "domains/monroe.htn",

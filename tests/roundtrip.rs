@@ -85,8 +85,7 @@ fn ground_tasks_are_comparable() {
 
 #[test]
 fn generated_monroe_sessions_are_recognised() {
-    let dir = std::env::temp_dir().join(format!("htnc-monroe-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).expect("temp dir");
+    let dir = common::scratch("monroe");
     let corpus = dir.join("corpus.jsonl");
     let run = common::htnc(&[
         "generate",

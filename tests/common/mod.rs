@@ -60,6 +60,14 @@ pub fn htnc(args: &[&str]) -> Run {
     }
 }
 
+/// A scratch folder of this test process for files a test writes (`htnc-NAME-PID` under the
+/// system's temporary folder), created if missing.
+pub fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("htnc-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir
+}
+
 /// The folder of the shared corpora, or `None` with a printed notice (tests then skip).
 pub fn corpora(sub: &str) -> Option<PathBuf> {
     let base = std::env::var_os("HTNC_CORPORA").map(PathBuf::from).unwrap_or_else(|| root().join("../shared/corpora"));
