@@ -3,6 +3,7 @@
 pub mod builtins;
 pub mod causes;
 pub mod check;
+pub mod deadline;
 pub mod diagnostics;
 pub mod eval;
 pub mod explain;

@@ -3,7 +3,7 @@
 use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use htnc::diagnostics::render;
 use htnc::eval::{self, EvalOptions, Report};
@@ -22,8 +22,8 @@ pub struct Eval {
     #[arg(long)]
     common_state: Option<PathBuf>,
     /// Time limit per session, in seconds.
-    #[arg(long, default_value_t = 1.0)]
-    timeout_per_session: f64,
+    #[arg(long, value_name = "S", default_value = "1", value_parser = common::seconds)]
+    timeout_per_session: Duration,
     /// Worker threads (default: all cores).
     #[arg(long, default_value_t = 0)]
     jobs: usize,
@@ -47,7 +47,6 @@ fn write(path: &PathBuf, text: &str) -> Result<(), CliError> {
 
 impl Eval {
     pub fn run(self) -> Result<ExitCode, CliError> {
-        let timeout = super::plan::seconds(Some(self.timeout_per_session))?;
         let started = Instant::now();
         let loaded = common::load(std::slice::from_ref(&self.domain))?;
         if common::report(&loaded, false) {
@@ -80,7 +79,7 @@ impl Eval {
             indicatif::ProgressStyle::with_template("{elapsed_precise} [{bar:40}] {pos}/{len} sessions ({eta} left)")
                 .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
         );
-        let options = EvalOptions { timeout, jobs: self.jobs };
+        let options = EvalOptions { timeout: Some(self.timeout_per_session), jobs: self.jobs };
         let outcomes = eval::evaluate(&d.domain, &d.causes, &common_state, &sessions, &options, &|| bar.inc(1));
         bar.finish_and_clear();
         let report = Report::new(&outcomes, started.elapsed().as_secs_f64(), eval::peak_memory());

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
 use htnc::diagnostics::render;
 use htnc::explain::{self, Options, Parsimony};
@@ -27,19 +28,23 @@ pub struct Explain {
     #[arg(long, default_value_t = 1000)]
     max_covers: usize,
     /// Stop after this many seconds and report what was found.
-    #[arg(long)]
-    timeout: Option<f64>,
+    #[arg(long, value_name = "S", value_parser = common::seconds)]
+    timeout: Option<Duration>,
 }
 
 impl Explain {
     pub fn run(self) -> Result<ExitCode, CliError> {
-        let timeout = super::plan::seconds(self.timeout)?;
         let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
         let d = &loaded.domains[0];
         let Some(obs) = common::read_observations(&loaded, d, &self.observations)? else {
             return Ok(ExitCode::from(1));
         };
-        let options = Options { parsimony: self.parsimony, max_covers: self.max_covers, timeout, ..Options::default() };
+        let options = Options {
+            parsimony: self.parsimony,
+            max_covers: self.max_covers,
+            timeout: self.timeout,
+            ..Options::default()
+        };
         let explanation = match explain::explain(&d.domain, &d.causes, &obs, &options) {
             Ok(e) => e,
             Err(e) => {

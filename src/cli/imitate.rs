@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Duration;
 
 use htnc::diagnostics::render;
 use htnc::imitation::{self, ImitationError, Scene, demo, generate};
@@ -25,8 +26,8 @@ pub struct Imitate {
     #[arg(long)]
     demo_scene: Option<PathBuf>,
     /// Stop planning after this many seconds.
-    #[arg(long)]
-    timeout: Option<f64>,
+    #[arg(long, value_name = "S", value_parser = common::seconds)]
+    timeout: Option<Duration>,
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
@@ -105,13 +106,12 @@ fn domain_error(loaded: &Loaded, d: &htnc::CompiledDomain, e: &ImitationError) -
 
 impl Imitate {
     pub fn run(self) -> Result<ExitCode, CliError> {
-        let timeout = super::plan::seconds(self.timeout)?;
         let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
         let d = &loaded.domains[0];
         let Some(obs) = common::read_observations(&loaded, d, &self.demo)? else { return Ok(ExitCode::from(1)) };
         let demo = or_exit!(demo_scene(&common::read(&self.demo)?, self.demo_scene.as_deref())?);
         let scene = or_exit!(read_scene(&self.scene)?);
-        let options = planner::Options { timeout, ..planner::Options::default() };
+        let options = planner::Options { timeout: self.timeout, ..planner::Options::default() };
         let im = match imitation::imitate(d, &obs, &demo, &scene, &options) {
             Ok(im) => im,
             Err(e) => return Ok(domain_error(&loaded, d, &e)),

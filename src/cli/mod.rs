@@ -79,3 +79,57 @@ impl Cli {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use std::time::Duration;
+
+    use clap::CommandFactory;
+
+    /// Every flag that takes a time limit: its long name says so.
+    fn duration_flags() -> Vec<(String, String, usize)> {
+        let cli = super::Cli::command();
+        let mut out = Vec::new();
+        for sub in cli.get_subcommands() {
+            let positionals = sub.get_positionals().filter(|a| a.is_required_set()).count();
+            for arg in sub.get_arguments() {
+                if let Some(long) = arg.get_long().filter(|l| l.contains("timeout")) {
+                    out.push((sub.get_name().to_string(), long.to_string(), positionals));
+                }
+            }
+        }
+        out
+    }
+
+    fn parse(sub: &str, flag: &str, positionals: usize, value: &str) -> Result<Option<Duration>, String> {
+        let mut args = vec!["htnc".to_string(), sub.to_string()];
+        args.extend((0..positionals).map(|i| format!("file{i}")));
+        args.push(format!("--{flag}={value}"));
+        let matches = super::Cli::command().try_get_matches_from(args).map_err(|e| e.to_string())?;
+        let (_, sub_matches) = matches.subcommand().expect("a subcommand");
+        Ok(sub_matches.get_one::<Duration>(&flag.replace('-', "_")).copied())
+    }
+
+    #[test]
+    fn every_duration_flag_is_validated_by_clap_and_names_itself() {
+        let flags = duration_flags();
+        assert!(flags.len() >= 4, "plan, explain, imitate and eval take time limits: {flags:?}");
+        for (sub, flag, positionals) in &flags {
+            assert_eq!(parse(sub, flag, *positionals, "2.5"), Ok(Some(Duration::from_millis(2500))), "{sub} --{flag}");
+            assert_eq!(parse(sub, flag, *positionals, "0"), Ok(Some(Duration::ZERO)), "{sub} --{flag}");
+            // Too large for any deadline: no deadline, never a panic.
+            for huge in ["1e20", "1e19", "1e300"] {
+                let limit = parse(sub, flag, *positionals, huge).expect(huge);
+                let deadline = htnc::deadline::Deadline::after(std::time::Instant::now(), limit);
+                assert!(!deadline.is_set(), "{sub} --{flag} {huge}: {limit:?} is no deadline");
+            }
+            for bad in ["nan", "inf", "-1", "-1e-9", "ten"] {
+                let err = parse(sub, flag, *positionals, bad).expect_err(bad);
+                assert!(
+                    err.contains(&format!("--{flag}")),
+                    "{sub} --{flag} {bad}: the message must name the flag: {err}"
+                );
+            }
+        }
+    }
+}

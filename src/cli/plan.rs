@@ -35,8 +35,8 @@ pub struct Plan {
     #[arg(long)]
     max_depth: Option<usize>,
     /// Stop after this many seconds.
-    #[arg(long)]
-    timeout: Option<f64>,
+    #[arg(long, value_name = "S", value_parser = common::seconds)]
+    timeout: Option<Duration>,
     /// Also print each plan's final state.
     #[arg(long)]
     final_state: bool,
@@ -45,18 +45,8 @@ pub struct Plan {
     format: Format,
 }
 
-/// A positive number of seconds.
-pub fn seconds(t: Option<f64>) -> Result<Option<Duration>, CliError> {
-    match t {
-        Some(t) if t.is_finite() && t > 0.0 => Ok(Some(Duration::from_secs_f64(t))),
-        Some(t) => Err(CliError::Usage(format!("--timeout must be a positive number of seconds, not {t}"))),
-        None => Ok(None),
-    }
-}
-
 impl Plan {
     pub fn run(self) -> Result<ExitCode, CliError> {
-        let timeout = seconds(self.timeout)?;
         if self.all == Some(0) {
             return Err(CliError::Usage("--all needs at least 1".to_string()));
         }
@@ -86,7 +76,7 @@ impl Plan {
             plans: self.all.unwrap_or(1),
             random: self.random.then_some(self.seed),
             max_depth: self.max_depth,
-            timeout,
+            timeout: self.timeout,
             final_state: self.final_state,
         };
         let init = State::from_facts(&d.domain, &p.problem.facts);

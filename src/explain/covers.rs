@@ -7,12 +7,11 @@
 //! it, come out of one pass over the states, however many covers there are. Enumerating
 //! covers is then a walk that never enters a dead end.
 
-use std::time::Instant;
-
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 
 use super::table::{Cx, Interrupted, Node, NodeId, Table};
+use crate::deadline::Deadline;
 
 /// Objectives that decompose over the roots of a cover.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -189,7 +188,7 @@ impl Iterator for CoverIter<'_> {
 }
 
 /// Builds the state graph from the complete table.
-pub fn build(cx: &Cx<'_>, table: &Table, deadline: Option<Instant>) -> Result<Graph, Interrupted> {
+pub fn build(cx: &Cx<'_>, table: &Table, deadline: Deadline) -> Result<Graph, Interrupted> {
     let n = cx.obs.len();
     // Like the table, the graph holds a few states and edges per observation.
     let graph = Graph {
@@ -206,7 +205,7 @@ pub fn build(cx: &Cx<'_>, table: &Table, deadline: Option<Instant>) -> Result<Gr
 struct Solver<'a, 'c> {
     cx: &'a Cx<'c>,
     table: &'a Table,
-    deadline: Option<Instant>,
+    deadline: Deadline,
     graph: Graph,
     ticks: u32,
 }
@@ -220,7 +219,7 @@ impl Solver<'_, '_> {
             return Ok(id);
         }
         self.ticks += 1;
-        if self.ticks % 256 == 0 && self.deadline.is_some_and(|d| Instant::now() > d) {
+        if self.ticks % 256 == 0 && self.deadline.passed() {
             return Err(Interrupted::TimedOut);
         }
         let id = self.graph.states.len() as u32;

@@ -22,6 +22,7 @@ pub use table::{Intention, Node, NodeId, Table};
 pub use tree::tree;
 
 use crate::causes::Causes;
+use crate::deadline::Deadline;
 use crate::ir::Domain;
 use crate::logic::EvalError;
 
@@ -161,7 +162,7 @@ pub fn explain(
     options: &Options,
 ) -> Result<Explanation, ExplainError> {
     let started = Instant::now();
-    let deadline = options.timeout.map(|t| started + t);
+    let deadline = Deadline::after(started, options.timeout);
     let cx = table::Cx { domain, causes, obs };
     let mut explanation = Explanation {
         status: Status::Complete,

@@ -8,13 +8,13 @@
 //! sequence that starts like no child list of any method is never extended.
 
 use std::ops::{ControlFlow, Range};
-use std::time::Instant;
 
 use rustc_hash::{FxHashMap, FxHashSet};
 use smallvec::SmallVec;
 
 use super::Observations;
 use crate::causes::{CauseEntry, Causes, Prefix};
+use crate::deadline::Deadline;
 use crate::ir::{Domain, TaskId, TaskTemplate, Term, Value};
 use crate::logic::{Env, EvalError, Evaluator, Flow, State, Stop};
 pub use crate::tree::{Intention, IntentionArgs};
@@ -127,7 +127,7 @@ impl Table {
 #[derive(Clone, Copy, Debug)]
 pub struct Budget {
     /// Stop when this instant passes.
-    pub deadline: Option<Instant>,
+    pub deadline: Deadline,
     /// Refuse to grow the table beyond this many nodes.
     pub max_nodes: usize,
 }
@@ -255,7 +255,7 @@ impl Builder<'_, '_> {
             return Ok(());
         }
         self.ticks += 1;
-        if self.ticks % 1024 == 0 && self.budget.deadline.is_some_and(|d| Instant::now() > d) {
+        if self.ticks % 1024 == 0 && self.budget.deadline.passed() {
             return Err(Interrupted::TimedOut);
         }
         // The nodes at `p` do not change while span `[j, k)` is built, except at `p == j`, where

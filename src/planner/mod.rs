@@ -18,6 +18,7 @@ use rand_chacha::ChaCha8Rng;
 use thiserror::Error;
 
 use crate::causes::MAX_ORDERS;
+use crate::deadline::Deadline;
 use crate::ir::{Domain, Fact, GroundTask, MethodId, Network, OperatorId, TaskKind, Term};
 use crate::logic::{self, Env, EvalError, Evaluator, State, Stop};
 use crate::tree::{Intention, Tree};
@@ -131,7 +132,7 @@ pub fn plan(domain: &Domain, init: State, tasks: &Network, options: &Options) ->
         plans: Vec::new(),
         options,
         rng: options.random.map(ChaCha8Rng::seed_from_u64),
-        deadline: options.timeout.map(|t| started + t),
+        deadline: Deadline::after(started, options.timeout),
         ticks: 0,
         depth_cut: false,
         failure: None,
@@ -205,7 +206,7 @@ struct Search<'a> {
     plans: Vec<Plan>,
     options: &'a Options,
     rng: Option<ChaCha8Rng>,
-    deadline: Option<Instant>,
+    deadline: Deadline,
     ticks: u32,
     depth_cut: bool,
     failure: Option<Failure>,
@@ -222,7 +223,7 @@ impl Search<'_> {
     /// Accomplishes the agenda (last element first) from the current state.
     fn seek(&mut self, agenda: &mut Vec<usize>) -> Flow {
         self.ticks += 1;
-        if self.ticks % 256 == 0 && self.deadline.is_some_and(|d| Instant::now() > d) {
+        if self.ticks % 256 == 0 && self.deadline.passed() {
             return ControlFlow::Break(Halt::TimedOut);
         }
         let Some(slot) = agenda.pop() else {
