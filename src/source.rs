@@ -39,11 +39,6 @@ impl Source {
         let line_start = before.rfind('\n').map_or(0, |nl| nl + 1);
         (line, before[line_start..].chars().count() + 1)
     }
-
-    /// The source in the form miette renders.
-    pub fn named(&self) -> miette::NamedSource<Arc<str>> {
-        miette::NamedSource::new(self.name.clone(), self.text.clone())
-    }
 }
 
 /// A half-open byte range `[start, end)` into one source.

@@ -125,7 +125,7 @@ pub enum CausesError {
         /// The parameter.
         param: String,
         /// The parameter in the head.
-        #[label("not fixed by any subtask or precondition literal")]
+        #[label(primary, "not fixed by any subtask or precondition literal")]
         span: Span,
         /// The branch.
         #[label("in this branch")]

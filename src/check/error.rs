@@ -35,7 +35,7 @@ pub enum CheckError {
         /// The arity here.
         found: usize,
         /// Where.
-        #[label("{found} here")]
+        #[label(primary, "{found} here")]
         span: Span,
         /// The first definition.
         #[label("defined with {expected} here")]
@@ -77,7 +77,7 @@ pub enum CheckError {
         /// The name.
         name: String,
         /// The second definition.
-        #[label("defined again here")]
+        #[label(primary, "defined again here")]
         span: Span,
         /// The first definition.
         #[label("first defined here")]

@@ -96,7 +96,7 @@ pub enum EvalError {
         /// The depth limit.
         limit: usize,
         /// The literal being proved.
-        #[label("while proving this")]
+        #[label(primary, "while proving this")]
         span: Span,
         /// The axiom.
         #[label("through this axiom")]

@@ -60,22 +60,14 @@ pub enum SyntaxError {
         span: Span,
     },
     /// Nesting beyond the reader's limit.
-    #[error("lists are nested more than {limit} deep")]
-    #[diagnostic(code(htnc::syntax::too_deep), help("no HTN form needs this depth; check for a runaway `(`"))]
+    #[error("lists and block comments are nested more than {limit} deep")]
+    #[diagnostic(code(htnc::syntax::too_deep), help("no HTN form needs this depth; check for a runaway `(` or `#|`"))]
     TooDeep {
         /// The first `(` beyond the limit.
         #[label("too deep here")]
         span: Span,
         /// The limit.
         limit: usize,
-    },
-    /// The parser itself gave up (a grammar bug: it is built to accept everything).
-    #[error("the parser could not read this file")]
-    #[diagnostic(code(htnc::syntax::unparsable), help("please report this input as a bug"))]
-    Unparsable {
-        /// Where it stopped.
-        #[label("here")]
-        span: Span,
     },
     /// A form of the wrong shape.
     #[error("expected {expected}, found {found}")]

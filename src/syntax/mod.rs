@@ -6,6 +6,7 @@
 pub mod ast;
 mod error;
 mod forms;
+mod scan;
 mod sexp;
 
 pub use error::SyntaxError;

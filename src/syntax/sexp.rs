@@ -4,15 +4,12 @@ use pest::Parser as _;
 use pest_derive::Parser;
 
 use super::error::SyntaxError;
+use super::scan::{MAX_NESTING, Scan, scan};
 use crate::source::Span;
 
 #[derive(Parser)]
 #[grammar = "../grammar/htn.pest"]
 struct HtnParser;
-
-/// Lists nested deeper than this are refused before pest sees them, because pest parses
-/// recursively and a pathological input must not overflow the stack.
-const MAX_NESTING: usize = 256;
 
 /// One s-expression with its span.
 #[derive(Clone, Debug, PartialEq)]
@@ -78,19 +75,32 @@ pub fn canonical(text: &str) -> String {
 
 /// Parses a whole text into its top-level s-expressions, collecting every syntax error.
 pub fn parse_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
-    if let Some(span) = too_deep(text) {
-        errors.push(SyntaxError::TooDeep { span, limit: MAX_NESTING });
-        return Vec::new();
-    }
+    let text = match scan(text) {
+        Scan::Clean => text,
+        Scan::TooDeep(span) => {
+            errors.push(SyntaxError::TooDeep { span, limit: MAX_NESTING });
+            return Vec::new();
+        }
+        Scan::UnterminatedComment(at) => {
+            errors.push(SyntaxError::UnterminatedComment { span: Span::new(at, at + 2) });
+            &text[..at]
+        }
+    };
     let pairs = match HtnParser::parse(Rule::file, text) {
         Ok(pairs) => pairs,
         Err(err) => {
-            // The grammar accepts every input; this arm only guards against a grammar bug.
+            // The grammar accepts every input (the fuzz targets check it), so this is a bug
+            // in it: say so, at the place pest names.
             let (start, end) = match err.location {
                 pest::error::InputLocation::Pos(p) => (p, p),
                 pest::error::InputLocation::Span((s, e)) => (s, e),
             };
-            errors.push(SyntaxError::Unparsable { span: Span::new(start, end) });
+            errors.push(SyntaxError::Unexpected {
+                expected: "text the grammar accepts".to_string(),
+                found: err.variant.message().into_owned(),
+                span: Span::new(start, end),
+                help: Some("the reader should accept any text; please report this input as a bug".to_string()),
+            });
             return Vec::new();
         }
     };
@@ -101,23 +111,6 @@ pub fn parse_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
         }
     }
     out
-}
-
-fn too_deep(text: &str) -> Option<Span> {
-    let mut depth = 0usize;
-    for (i, b) in text.bytes().enumerate() {
-        match b {
-            b'(' => {
-                depth += 1;
-                if depth > MAX_NESTING {
-                    return Some(Span::new(i, i + 1));
-                }
-            }
-            b')' => depth = depth.saturating_sub(1),
-            _ => {}
-        }
-    }
-    None
 }
 
 fn convert(pair: pest::iterators::Pair<'_, Rule>, errors: &mut Vec<SyntaxError>) -> Option<Sexp> {

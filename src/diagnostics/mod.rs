@@ -1,5 +1,7 @@
 //! One error type over every phase, and deterministic rendering of diagnostics.
 
+mod snippet;
+
 use miette::{Diagnostic, GraphicalReportHandler, GraphicalTheme};
 use thiserror::Error;
 
@@ -55,8 +57,11 @@ impl Style {
 pub fn render(diagnostic: &dyn Diagnostic, source: &Source, style: Style) -> String {
     let theme = if style.fancy { GraphicalTheme::unicode() } else { GraphicalTheme::none() };
     let handler = GraphicalReportHandler::new_themed(theme).with_width(style.width).with_links(false);
-    let named = source.named();
-    let with_source = WithSource { inner: diagnostic, source: &named };
+    let labels = primary_first(diagnostic);
+    let snippet = snippet::Snippet::new(source, &labels);
+    // The first label is the one the header's position refers to.
+    let labels = labels.iter().enumerate().map(|(i, l)| snippet.label(l, i == 0)).collect();
+    let with_source = WithSource { inner: diagnostic, source: &snippet, labels };
     let mut out = String::new();
     if handler.render_report(&mut out, &with_source).is_err() {
         out = format!("{diagnostic}\n");
@@ -65,20 +70,21 @@ pub fn render(diagnostic: &dyn Diagnostic, source: &Source, style: Style) -> Str
 }
 
 /// A diagnostic as JSON, for editors and other tools: `file`, `severity` (`error`, `warning`
-/// or `advice`), `code`, `message`, `help` (or null), and `labels`, each with its `message`
-/// and `start`/`end` positions (`offset` in bytes, 1-based `line` and `column`).
+/// or `advice`), `code`, `message`, `help` (or null), and `labels`, each with its `message`,
+/// `primary` (the offending site, listed first) and `start`/`end` positions (`offset` in
+/// bytes, 1-based `line` and `column` in characters).
 pub fn to_json(diagnostic: &dyn Diagnostic, source: &Source) -> serde_json::Value {
     let position = |offset: usize| {
         let (line, column) = source.line_col(offset as u32);
         serde_json::json!({ "offset": offset, "line": line, "column": column })
     };
-    let labels: Vec<serde_json::Value> = diagnostic
-        .labels()
-        .into_iter()
-        .flatten()
-        .map(|l| {
+    let labels: Vec<serde_json::Value> = primary_first(diagnostic)
+        .iter()
+        .enumerate()
+        .map(|(i, l)| {
             serde_json::json!({
                 "message": l.label(),
+                "primary": i == 0,
                 "start": position(l.offset()),
                 "end": position(l.offset() + l.len()),
             })
@@ -99,10 +105,21 @@ pub fn to_json(diagnostic: &dyn Diagnostic, source: &Source) -> serde_json::Valu
     })
 }
 
-/// A diagnostic paired with the source it points into.
+/// The labels of a diagnostic with the primary one first: the one marked primary, else (as
+/// miette renders it) the first one written.
+pub fn primary_first(diagnostic: &dyn Diagnostic) -> Vec<miette::LabeledSpan> {
+    let mut labels: Vec<miette::LabeledSpan> = diagnostic.labels().into_iter().flatten().collect();
+    if let Some(i) = labels.iter().position(|l| l.primary()) {
+        labels[..=i].rotate_right(1);
+    }
+    labels
+}
+
+/// A diagnostic paired with the text it is rendered against, its labels moved into that text.
 struct WithSource<'a> {
     inner: &'a dyn Diagnostic,
-    source: &'a miette::NamedSource<std::sync::Arc<str>>,
+    source: &'a snippet::Snippet<'a>,
+    labels: Vec<miette::LabeledSpan>,
 }
 
 impl std::fmt::Debug for WithSource<'_> {
@@ -130,12 +147,9 @@ impl Diagnostic for WithSource<'_> {
         self.inner.help()
     }
     fn labels(&self) -> Option<Box<dyn Iterator<Item = miette::LabeledSpan> + '_>> {
-        self.inner.labels()
+        (!self.labels.is_empty()).then(|| Box::new(self.labels.iter().cloned()) as Box<dyn Iterator<Item = _>>)
     }
     fn source_code(&self) -> Option<&dyn miette::SourceCode> {
         Some(self.source)
-    }
-    fn related<'b>(&'b self) -> Option<Box<dyn Iterator<Item = &'b dyn Diagnostic> + 'b>> {
-        self.inner.related()
     }
 }
