@@ -31,10 +31,17 @@ const DOMAIN: &str = r#"
 fn main() {
     let mut hooks = Hooks::builtin();
     // Registered before compiling: a misspelt `(rnage ?c)` would be a compile error.
-    hooks.function("range", Arity::exactly(1), "kilometres a drone flies on a charge (percent)", |args| {
-        let charge = args[0].as_f64().ok_or_else(|| HookError(format!("a charge is a number, not `{}`", args[0])))?;
-        Ok(Value::Float(charge * 0.5))
-    });
+    let registered =
+        hooks.function("range", Arity::exactly(1), "kilometres a drone flies on a charge (percent)", |args| {
+            let charge =
+                args[0].as_f64().ok_or_else(|| HookError(format!("a charge is a number, not `{}`", args[0])))?;
+            Ok(Value::Float(charge * 0.5))
+        });
+    // A name that is already taken (a built-in's, say) is refused rather than replaced.
+    if let Err(e) = registered {
+        eprintln!("{e}");
+        std::process::exit(1);
+    }
 
     let loaded = load(vec![Source::new("drones.htn", DOMAIN)], &hooks);
     for (i, d) in &loaded.diagnostics {

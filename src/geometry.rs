@@ -2,9 +2,9 @@
 
 use std::sync::Arc;
 
-use nalgebra::{DMatrix, Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use crate::hooks::{Arity, HookError, Hooks};
+use crate::hooks::{Arity, DuplicateHook, HookError, Hooks};
 use crate::ir::{Symbol, Value};
 
 /// A value as a matrix: matrices as they are, a list of numbers as a column vector, a list of
@@ -52,13 +52,38 @@ fn vector3(v: &Value) -> Result<Vector3<f64>, HookError> {
     Ok(Vector3::new(m[0], m[1], m[2]))
 }
 
+/// How far a matrix may be from a rotation and still be read as one: every entry of RᵀR − I,
+/// and the determinant's distance from 1, at most this. Recorded rotations are rounded (the
+/// SMILE files keep 6 decimals), so exact orthonormality cannot be asked for.
+pub const ROTATION_TOLERANCE: f64 = 1e-3;
+
+/// The rotation a 3x3 matrix stands for: finite, orthonormal within [`ROTATION_TOLERANCE`],
+/// determinant 1 (not a reflection). The nearest exact rotation is the one meant.
+pub fn rotation_of(m: &Matrix3<f64>) -> Result<UnitQuaternion<f64>, String> {
+    if m.iter().any(|x| !x.is_finite()) {
+        return Err("a rotation's entries must be finite numbers".to_string());
+    }
+    let off = (m.transpose() * m - Matrix3::identity()).abs().max();
+    if off > ROTATION_TOLERANCE {
+        return Err(format!(
+            "not a rotation: RᵀR differs from the identity by {off:.3e}, more than {ROTATION_TOLERANCE}"
+        ));
+    }
+    let det = m.determinant();
+    if (det - 1.0).abs() > ROTATION_TOLERANCE {
+        return Err(format!("not a rotation: its determinant is {det:.6}, not 1 (a reflection has -1)"));
+    }
+    // Close to a rotation already, so the iteration converges in a few steps; the bound only
+    // guards against a pathological input.
+    Ok(UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_eps(m, 1e-12, 100, Rotation3::identity())))
+}
+
 fn rotation(v: &Value) -> Result<UnitQuaternion<f64>, HookError> {
     let m = matrix(v)?;
     if m.shape() != (3, 3) {
         return Err(HookError(format!("expected a 3x3 rotation, got a {}x{} matrix", m.nrows(), m.ncols())));
     }
-    // Recorded rotations are rounded; the nearest rotation is the one meant.
-    Ok(UnitQuaternion::from_matrix(&Matrix3::from_iterator(m.iter().copied())))
+    rotation_of(&Matrix3::from_iterator(m.iter().copied())).map_err(HookError)
 }
 
 fn pose(v: &Value) -> Result<Isometry3<f64>, HookError> {
@@ -77,7 +102,7 @@ fn col(v: Vector3<f64>) -> Value {
 }
 
 /// Adds the geometric hooks.
-pub fn register(hooks: &mut Hooks) {
+pub fn register(hooks: &mut Hooks) -> Result<(), DuplicateHook> {
     hooks
         .function(
             "vector",
@@ -87,42 +112,50 @@ pub fn register(hooks: &mut Hooks) {
                 [one @ Value::List(_)] => matrix(one).map(mat),
                 many => matrix(&Value::List(many.to_vec().into())).map(mat),
             },
-        )
-        .function("matrix", Arity::exactly(1), "a matrix from a list of rows", |a| matrix(&a[0]).map(mat))
+        )?
+        .function("matrix", Arity::exactly(1), "a matrix from a list of rows", |a| matrix(&a[0]).map(mat))?
         .function("norm", Arity::exactly(1), "Euclidean norm of a vector (Frobenius norm of a matrix)", |a| {
             Ok(Value::Float(matrix(&a[0])?.norm()))
-        })
+        })?
         .function("distance", Arity::exactly(2), "Euclidean distance between two vectors of the same size", |a| {
             let (x, y) = (matrix(&a[0])?, matrix(&a[1])?);
             if x.len() != y.len() {
                 return Err(HookError(format!("vectors of sizes {} and {}", x.len(), y.len())));
             }
             Ok(Value::Float(x.iter().zip(y.iter()).map(|(p, q)| (p - q).powi(2)).sum::<f64>().sqrt()))
-        })
+        })?
         .function("pose", Arity::exactly(2), "a pose from a 3x3 rotation and a 3-vector translation", |a| {
-            Ok(Value::Pose(Arc::new(Isometry3::from_parts(Translation3::from(vector3(&a[1])?), rotation(&a[0])?))))
-        })
+            let t = vector3(&a[1])?;
+            if t.iter().any(|x| !x.is_finite()) {
+                return Err(HookError("a translation's entries must be finite numbers".to_string()));
+            }
+            Ok(Value::Pose(Arc::new(Isometry3::from_parts(Translation3::from(t), rotation(&a[0])?))))
+        })?
         .function("compose", Arity::exactly(2), "the pose of doing the second pose in the frame of the first", |a| {
             Ok(Value::Pose(Arc::new(pose(&a[0])? * pose(&a[1])?)))
-        })
+        })?
         .function("inverse", Arity::exactly(1), "the inverse of a pose", |a| {
             Ok(Value::Pose(Arc::new(pose(&a[0])?.inverse())))
-        })
+        })?
         .function("transform", Arity::exactly(2), "a point (3-vector) moved by a pose", |a| {
             Ok(col(pose(&a[0])?.transform_point(&vector3(&a[1])?.into()).coords))
-        })
+        })?
         .function("translation", Arity::exactly(1), "the translation of a pose", |a| {
             Ok(col(pose(&a[0])?.translation.vector))
-        })
+        })?
         .function("rotation", Arity::exactly(1), "the rotation of a pose as a 3x3 matrix", |a| {
             let r = pose(&a[0])?.rotation.to_rotation_matrix();
             Ok(mat(DMatrix::from_iterator(3, 3, r.matrix().iter().copied())))
-        })
-        .function("arm-name", Arity::exactly(1), "the name of a Baxter arm: 1 is `left`, 2 is `right`", |a| {
-            match a[0].as_f64() {
+        })?
+        .function(
+            "arm-name",
+            Arity::exactly(1),
+            "the name of a Baxter arm: 1 is `left`, 2 is `right`",
+            |a| match a[0].as_f64() {
                 Some(1.0) => Ok(Value::Sym(Symbol::intern("left"))),
                 Some(2.0) => Ok(Value::Sym(Symbol::intern("right"))),
                 _ => Err(HookError(format!("an arm is 1 (left) or 2 (right), not `{}`", a[0]))),
-            }
-        });
+            },
+        )?;
+    Ok(())
 }

@@ -60,6 +60,13 @@ impl fmt::Display for Arity {
 #[error("{0}")]
 pub struct HookError(pub String);
 
+/// A hook registered under a name that is already taken.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "a hook named `{0}` is already registered (use `Hooks::replace_test` or `Hooks::replace_function` to replace it)"
+)]
+pub struct DuplicateHook(pub String);
+
 /// The Rust side of a hook.
 pub type HookFn = dyn Fn(&[Value]) -> Result<Value, HookError> + Send + Sync;
 
@@ -83,6 +90,10 @@ impl fmt::Debug for Hook {
     }
 }
 
+fn test_fn(f: impl Fn(&[Value]) -> Result<bool, HookError> + Send + Sync + 'static) -> Arc<HookFn> {
+    Arc::new(move |args: &[Value]| f(args).map(Value::Bool))
+}
+
 /// The hooks a domain may call, by name.
 #[derive(Clone, Debug, Default)]
 pub struct Hooks {
@@ -98,34 +109,68 @@ impl Hooks {
     /// The built-in hooks: arithmetic, comparisons, lists, and geometry.
     pub fn builtin() -> Hooks {
         let mut hooks = Hooks::empty();
-        crate::builtins::register(&mut hooks);
-        crate::geometry::register(&mut hooks);
+        let registered = crate::builtins::register(&mut hooks).and_then(|()| crate::geometry::register(&mut hooks));
+        // The built-in names are distinct (a unit test checks it), so this cannot fail.
+        debug_assert!(registered.is_ok(), "{registered:?}");
         hooks
     }
 
-    /// Registers a test hook (a precondition literal).
+    /// Registers a test hook (a precondition literal); a name already taken is refused.
     pub fn test(
         &mut self,
         name: &str,
         arity: Arity,
         doc: &'static str,
         f: impl Fn(&[Value]) -> Result<bool, HookError> + Send + Sync + 'static,
-    ) -> &mut Self {
-        self.insert(name, arity, HookKind::Test, doc, Arc::new(move |args: &[Value]| f(args).map(Value::Bool)))
+    ) -> Result<&mut Self, DuplicateHook> {
+        self.fresh(name)?;
+        Ok(self.put(name, arity, HookKind::Test, doc, test_fn(f)))
     }
 
-    /// Registers a function hook (a term).
+    /// Registers a function hook (a term); a name already taken is refused.
     pub fn function(
         &mut self,
         name: &str,
         arity: Arity,
         doc: &'static str,
         f: impl Fn(&[Value]) -> Result<Value, HookError> + Send + Sync + 'static,
-    ) -> &mut Self {
-        self.insert(name, arity, HookKind::Function, doc, Arc::new(f))
+    ) -> Result<&mut Self, DuplicateHook> {
+        self.fresh(name)?;
+        Ok(self.put(name, arity, HookKind::Function, doc, Arc::new(f)))
     }
 
-    fn insert(&mut self, name: &str, arity: Arity, kind: HookKind, doc: &'static str, f: Arc<HookFn>) -> &mut Self {
+    /// Registers a test hook, replacing any hook of that name.
+    pub fn replace_test(
+        &mut self,
+        name: &str,
+        arity: Arity,
+        doc: &'static str,
+        f: impl Fn(&[Value]) -> Result<bool, HookError> + Send + Sync + 'static,
+    ) -> &mut Self {
+        self.put(name, arity, HookKind::Test, doc, test_fn(f))
+    }
+
+    /// Registers a function hook, replacing any hook of that name.
+    pub fn replace_function(
+        &mut self,
+        name: &str,
+        arity: Arity,
+        doc: &'static str,
+        f: impl Fn(&[Value]) -> Result<Value, HookError> + Send + Sync + 'static,
+    ) -> &mut Self {
+        self.put(name, arity, HookKind::Function, doc, Arc::new(f))
+    }
+
+    /// Refuses a name that is taken.
+    fn fresh(&self, name: &str) -> Result<(), DuplicateHook> {
+        let sym = Symbol::intern(&crate::syntax::canonical(name));
+        match self.by_name.contains_key(&sym) {
+            true => Err(DuplicateHook(sym.as_str().to_string())),
+            false => Ok(()),
+        }
+    }
+
+    fn put(&mut self, name: &str, arity: Arity, kind: HookKind, doc: &'static str, f: Arc<HookFn>) -> &mut Self {
         let name = Symbol::intern(&crate::syntax::canonical(name));
         self.by_name.insert(name, Arc::new(Hook { name, arity, kind, doc, f }));
         self

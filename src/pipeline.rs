@@ -82,8 +82,16 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
     let problems: Vec<(usize, &ast::Problem)> =
         files.iter().enumerate().flat_map(|(i, f)| f.problems.iter().map(move |p| (i, p))).collect();
     let mut domains = Vec::new();
+    let mut defined: Vec<(&str, usize)> = Vec::new();
     for (i, file) in files.iter().enumerate() {
         for d in &file.domains {
+            if let Some(&(_, first)) = defined.iter().find(|(name, _)| *name == d.name.text) {
+                let first_file = sources[first].name.clone();
+                let e = check::CheckError::DuplicateDomain { name: d.name.text.clone(), span: d.name.span, first_file };
+                diagnostics.push((i, e.into()));
+                continue;
+            }
+            defined.push((&d.name.text, i));
             let mine: Vec<&ast::Problem> =
                 problems.iter().filter(|(_, p)| p.domain.text == d.name.text).map(|(_, p)| *p).collect();
             let facts: Vec<(Symbol, usize)> = mine

@@ -90,3 +90,81 @@ fn a_predicate_may_share_a_function_hooks_name() {
     let loaded = htnc::load(vec![htnc::Source::new("t.htn", src)], &Hooks::builtin());
     assert!(!loaded.has_errors(), "{}", common::rendered(&loaded));
 }
+
+#[test]
+fn a_hook_name_is_registered_once_unless_replaced() {
+    let mut hooks = Hooks::builtin();
+    let err = hooks.function("+", htnc::hooks::Arity::exactly(2), "mine", |_| Ok(Value::Int(0))).err();
+    assert!(err.is_some_and(|e| e.to_string().contains("already registered")));
+    hooks.replace_function("+", htnc::hooks::Arity::exactly(2), "mine", |_| Ok(Value::Int(0)));
+    assert_eq!(hooks.get(Symbol::intern("+")).map(|h| h.doc), Some("mine"));
+}
+
+/// The value of an arithmetic or comparison hook on two integers, computed through a domain.
+fn apply(hook: &str, a: i64, b: i64) -> Result<Value, String> {
+    eval(&format!("({hook} {a} {b})"))
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 300, ..Default::default() })]
+
+    /// Every integer operation is checked: exact where the result fits, a float where it does
+    /// not, and never a panic (`(/ i64::MIN -1)` among the cases).
+    #[test]
+    fn integer_arithmetic_never_panics(
+        a in proptest::prop_oneof![proptest::prelude::any::<i64>(), proptest::strategy::Just(i64::MIN), -3i64..3],
+        b in proptest::prop_oneof![proptest::prelude::any::<i64>(), proptest::strategy::Just(-1i64), -3i64..3],
+    ) {
+        let exact = [("+", a.checked_add(b)), ("-", a.checked_sub(b)), ("*", a.checked_mul(b))];
+        for (hook, want) in exact {
+            let got = apply(hook, a, b).expect(hook);
+            match want {
+                Some(w) => proptest::prop_assert_eq!(got, Value::Int(w)),
+                None => proptest::prop_assert!(matches!(got, Value::Float(_)), "{hook} {a} {b}: {got}"),
+            }
+        }
+        if b == 0 {
+            proptest::prop_assert!(apply("/", a, b).unwrap_err().contains("division by zero"));
+        } else {
+            let got = apply("/", a, b).expect("/");
+            match (a.checked_rem(b), a.checked_div(b)) {
+                (Some(0), Some(q)) => proptest::prop_assert_eq!(got, Value::Int(q)),
+                _ => proptest::prop_assert!(matches!(got, Value::Float(_))),
+            }
+        }
+        for (hook, holds) in [("<", a < b), ("<=", a <= b), (">", a > b), (">=", a >= b)] {
+            let src = format!("(assign ?out (list)) ({hook} {a} {b})");
+            proptest::prop_assert_eq!(eval_condition(&src), holds, "{} {} {}", hook, a, b);
+        }
+    }
+}
+
+/// Whether a precondition holds in the empty state.
+fn eval_condition(pre: &str) -> bool {
+    let src = format!("(defdomain t ((:operator (!go) () () ()) (:method (m) ({pre}) ((!go)))))");
+    let loaded = htnc::load(vec![htnc::Source::new("t.htn", src)], &Hooks::builtin());
+    assert!(!loaded.has_errors(), "{}", common::rendered(&loaded));
+    let d = &loaded.domains[0].domain;
+    let state = State::new(d);
+    let mut env = Env::new();
+    let base = env.push_frame(d.methods[0].vars.len());
+    Evaluator::new(d, &state).holds(&mut env, &d.methods[0].branches[0].pre, base).expect("evaluates")
+}
+
+#[test]
+fn poses_accept_rotations_only() {
+    let pose = |rows: &str| eval(&format!("(pose (matrix (list {rows})) (vector 0 0 0))"));
+    // Rounded to six decimals, as the SMILE files are: still a rotation.
+    assert!(pose("(list 1.0 -1.3e-05 0.000102) (list 1.3e-05 1.0 -7e-06) (list -0.000102 7e-06 1.0)").is_ok());
+    for (rows, why) in [
+        ("(list 1e308 0 0) (list 0 1 0) (list 0 0 1)", "identity"),
+        ("(list 0 0 0) (list 0 0 0) (list 0 0 0)", "identity"),
+        ("(list 2 0 0) (list 0 1 0) (list 0 0 1)", "identity"),
+        ("(list -1 0 0) (list 0 1 0) (list 0 0 1)", "determinant"),
+    ] {
+        let err = pose(rows).expect_err(rows);
+        assert!(err.contains("hook `pose` failed") && err.contains(why), "{rows}: {err}");
+    }
+    let err = eval("(pose (matrix (list (list 1 0 0) (list 0 1 0) (list 0 0 1))) (vector 1e308 1e308 0))");
+    assert!(err.is_ok(), "a large finite translation is a translation");
+}

@@ -53,8 +53,9 @@ fn rests(facts: &[Fact], o: &Value) -> Option<(String, Pose)> {
 
 fn same_pose(a: &Pose, r: &Value, t: &Value) -> bool {
     let b = Pose::from_values(r, t).expect("pose arguments");
-    (0..3)
-        .all(|i| (0..3).all(|j| (a.r[i][j] - b.r[i][j]).abs() < TOLERANCE) && (a.t[i][0] - b.t[i][0]).abs() < TOLERANCE)
+    (0..3).all(|i| {
+        (0..3).all(|j| (a.r()[i][j] - b.r()[i][j]).abs() < TOLERANCE) && (a.t()[i][0] - b.t()[i][0]).abs() < TOLERANCE
+    })
 }
 
 /// The plan replayed through the operators from the scene (failing on any precondition that

@@ -125,6 +125,56 @@ pub enum CheckError {
         #[label("called here")]
         span: Span,
     },
+    /// A test hook where a value is needed, or a function hook where a condition is.
+    #[error("hook `{name}` is a {kind} hook, so it cannot be used as {used_as}")]
+    #[diagnostic(code(htnc::check::hook_kind))]
+    HookKind {
+        /// The hook.
+        name: String,
+        /// `test` or `function`.
+        kind: &'static str,
+        /// `a condition` or `a value`.
+        used_as: &'static str,
+        /// The call.
+        #[label("used as {used_as} here")]
+        span: Span,
+        /// How to fix it.
+        #[help]
+        help: String,
+    },
+    /// A test hook whose name is also a predicate that facts, effects or axioms make true.
+    #[error("`{name}` names both a test hook and a predicate of this domain")]
+    #[diagnostic(
+        code(htnc::check::hook_shadows_predicate),
+        help(
+            "a literal `({name} …)` calls the hook, so the facts of the predicate would never be read: rename the predicate, or register the hook under another name"
+        )
+    )]
+    HookShadowsPredicate {
+        /// The name.
+        name: String,
+        /// A literal that calls the hook.
+        #[label(primary, "this calls the hook")]
+        span: Span,
+        /// Where the predicate is produced.
+        #[label("but `{name}` is a predicate here")]
+        produced: Span,
+    },
+    /// Two domains of the same name among the files checked together.
+    #[error("domain `{name}` is defined twice")]
+    #[diagnostic(
+        code(htnc::check::duplicate_domain),
+        help("it is first defined in {first_file}; problems name their domain, so each needs a name of its own")
+    )]
+    DuplicateDomain {
+        /// The name.
+        name: String,
+        /// The second definition's name.
+        #[label(primary, "defined again here")]
+        span: Span,
+        /// The first definition (in the file named).
+        first_file: String,
+    },
     /// A domain with no operators, methods or axioms.
     #[error("domain `{name}` is empty")]
     #[diagnostic(

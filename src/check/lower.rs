@@ -6,7 +6,7 @@ use indexmap::IndexMap;
 use rustc_hash::FxHashMap;
 
 use super::{CheckError, Checked};
-use crate::hooks::{Hook, Hooks};
+use crate::hooks::{Hook, HookKind, Hooks};
 use crate::ir::{self, HookId, PredId, Symbol, TaskId, TaskKind, Term, VarId, Vars};
 use crate::source::Span;
 use crate::suggest::closest;
@@ -32,12 +32,34 @@ pub fn lower(domain: &ast::Domain, hooks: &Hooks, facts: Option<&[(Symbol, usize
         let p = cx.pred(name, arity, Span::default());
         cx.produced[p.index()] = true;
     }
+    cx.hooks_shadowing_predicates(facts.unwrap_or_default(), domain);
     cx.warn_unproduced(facts.is_some(), domain);
     cx.errors.sort_by_key(first_offset);
     let failed = cx.errors.iter().any(|e| !e.is_warning());
     let diagnostics = std::mem::take(&mut cx.errors);
     let domain = (!failed).then(|| cx.finish(Symbol::intern(&domain.name.text)));
     Checked { domain, diagnostics }
+}
+
+fn hook_kind(name: &str, kind: HookKind, span: Span) -> CheckError {
+    match kind {
+        HookKind::Test => CheckError::HookKind {
+            name: name.to_string(),
+            kind: "test",
+            used_as: "a value",
+            span,
+            help: format!("a test holds or not: write it as a condition, `({name} …)` in a precondition"),
+        },
+        HookKind::Function => CheckError::HookKind {
+            name: name.to_string(),
+            kind: "function",
+            used_as: "a condition",
+            span,
+            help: format!(
+                "a function computes a value: compare it, e.g. `(> ({name} …) 0)`, or bind it, `(assign ?v ({name} …))`"
+            ),
+        },
+    }
 }
 
 fn first_offset(e: &CheckError) -> usize {
@@ -106,8 +128,17 @@ fn fold(term: &ast::Term, what: &'static str, hooks: &Hooks, errors: &mut Vec<Ch
         });
         return None;
     }
+    if hook.kind != HookKind::Function {
+        errors.push(hook_kind(&call.hook.text, hook.kind, call.span));
+        return None;
+    }
     let args = ground_args(&call.args, what, hooks, errors)?;
     match (hook.f)(&args) {
+        Ok(v) if !v.is_finite() => {
+            let message = format!("returned a value with a number that is not finite ({v})");
+            errors.push(CheckError::ConstantHookFailed { hook: call.hook.text.clone(), span: call.span, message });
+            None
+        }
         Ok(v) => Some(v),
         Err(e) => {
             errors.push(CheckError::ConstantHookFailed { hook: call.hook.text.clone(), span: call.span, message: e.0 });
@@ -192,6 +223,10 @@ struct Lowerer<'a> {
     used_at: Vec<Option<Span>>,
     hook_ids: IndexMap<Symbol, HookId>,
     domain_hooks: Vec<Arc<Hook>>,
+    /// Literals that call a test hook, to check that no predicate shares its name.
+    hook_literals: Vec<(Symbol, Span)>,
+    /// Where each predicate is first produced (by an effect or an axiom head).
+    produced_at: Vec<Option<Span>>,
     operators: Vec<ir::Operator>,
     methods: Vec<ir::Method>,
     axioms: Vec<ir::Axiom>,
@@ -254,6 +289,8 @@ impl<'a> Lowerer<'a> {
             used_at: Vec::new(),
             hook_ids: IndexMap::new(),
             domain_hooks: Vec::new(),
+            hook_literals: Vec::new(),
+            produced_at: Vec::new(),
             operators: Vec::new(),
             methods: Vec::new(),
             axioms: Vec::new(),
@@ -323,11 +360,12 @@ impl<'a> Lowerer<'a> {
         self.pred_index.insert((name, arity), p);
         self.produced.push(false);
         self.used_at.push(None);
+        self.produced_at.push(None);
         let _ = span;
         p
     }
 
-    fn hook(&mut self, name: &ast::Name, nargs: usize, span: Span) -> Option<HookId> {
+    fn hook(&mut self, name: &ast::Name, nargs: usize, span: Span, kind: HookKind) -> Option<HookId> {
         let sym = Symbol::intern(&name.text);
         let Some(hook) = self.hooks.get(sym) else {
             let known: Vec<&str> = self.hooks.iter().map(|h| h.name.as_str()).collect();
@@ -345,6 +383,10 @@ impl<'a> Lowerer<'a> {
                 found: nargs,
                 span,
             });
+            return None;
+        }
+        if hook.kind != kind {
+            self.errors.push(hook_kind(&name.text, hook.kind, span));
             return None;
         }
         if let Some(&id) = self.hook_ids.get(&sym) {
@@ -374,7 +416,7 @@ impl<'a> Lowerer<'a> {
                 Term::Var(v)
             }
             ast::Term::Call(call) => {
-                let hook = self.hook(&call.hook, call.args.len(), call.span);
+                let hook = self.hook(&call.hook, call.args.len(), call.span, HookKind::Function);
                 let args: Vec<Option<Term>> = call
                     .args
                     .iter()
@@ -465,7 +507,8 @@ impl<'a> Lowerer<'a> {
                 let name = Symbol::intern(&atom.name.text);
                 // Function hooks compute values (terms); a literal is a hook call only for a test
                 // hook, so a domain may keep a predicate named like a function (`distance`).
-                if self.hooks.get(name).is_some_and(|h| h.kind == crate::hooks::HookKind::Test) {
+                if self.hooks.get(name).is_some_and(|h| h.kind == HookKind::Test) {
+                    self.hook_literals.push((name, atom.span));
                     return self.test(&atom.name, &atom.args, atom.span, scope);
                 }
                 let args: Vec<Option<Term>> = atom.args.iter().map(|a| self.term(a, scope, None)).collect();
@@ -489,7 +532,7 @@ impl<'a> Lowerer<'a> {
     }
 
     fn test(&mut self, name: &ast::Name, args: &[ast::Term], span: Span, scope: &mut Scope) -> Option<ir::Cond> {
-        let hook = self.hook(name, args.len(), span);
+        let hook = self.hook(name, args.len(), span, HookKind::Test);
         let lowered: Vec<Option<Term>> = args
             .iter()
             .map(|a| self.term(a, scope, Some("a hook's arguments must be bound when it is called")))
@@ -524,6 +567,7 @@ impl<'a> Lowerer<'a> {
                         if produce {
                             cx.produced[pred.index()] = true;
                         }
+                        cx.produced_at[pred.index()].get_or_insert(a.span);
                         Some(ir::Atom { pred, args, span: a.span })
                     })
                     .collect();
@@ -629,6 +673,7 @@ impl<'a> Lowerer<'a> {
         };
         let pred = self.pred(Symbol::intern(&a.head.name.text), head.len(), a.head.span);
         self.produced[pred.index()] = true;
+        self.produced_at[pred.index()].get_or_insert(a.head.span);
         let head_bound = scope.bound.clone();
         let mut branches = Vec::new();
         for b in &a.branches {
@@ -640,6 +685,22 @@ impl<'a> Lowerer<'a> {
             return;
         };
         self.axioms.push(ir::Axiom { pred, head, vars: scope.vars, branches, span: a.span });
+    }
+
+    /// A literal that calls a test hook whose name a predicate also has: the predicate's
+    /// facts would never be read.
+    fn hooks_shadowing_predicates(&mut self, facts: &[(Symbol, usize)], domain: &ast::Domain) {
+        for &(name, span) in &self.hook_literals {
+            let produced = self
+                .predicates
+                .iter()
+                .zip(&self.produced_at)
+                .find_map(|(p, at)| (p.name == name).then_some(*at).flatten())
+                .or_else(|| facts.iter().any(|(f, _)| *f == name).then_some(domain.name.span));
+            if let Some(produced) = produced {
+                self.errors.push(CheckError::HookShadowsPredicate { name: name.to_string(), span, produced });
+            }
+        }
     }
 
     /// With initial states known, every predicate nothing produces is a warning. Without them,

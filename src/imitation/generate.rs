@@ -27,7 +27,7 @@ fn fresh_ids(rng: &mut ChaCha8Rng, prefix: &str, n: usize) -> Vec<String> {
 
 /// A pose's `R` and `t` as JSON arrays, as relations write them.
 fn pose_json(pose: &Pose) -> (serde_json::Value, serde_json::Value) {
-    (serde_json::json!(pose.r), serde_json::json!(pose.t))
+    (serde_json::json!(pose.r()), serde_json::json!(pose.t()))
 }
 
 fn small_pose(rng: &mut ChaCha8Rng, spread: f64) -> Pose {

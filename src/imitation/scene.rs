@@ -8,7 +8,7 @@
 use std::collections::HashMap;
 
 use indexmap::IndexMap;
-use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use super::ImitationError;
@@ -36,36 +36,78 @@ pub struct Object {
     pub attributes: IndexMap<String, String>,
 }
 
-/// A pose as the SMILE demonstrations write it: a 3x3 rotation and a 3x1 translation.
+/// A pose as the SMILE demonstrations write it: a 3x3 rotation and a 3x1 translation. Every
+/// `Pose` is valid: finite, and `R` a rotation within `geometry::ROTATION_TOLERANCE` (checked
+/// when one is made or read), so turning it into an isometry cannot fail.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(try_from = "RawPose", into = "RawPose")]
 pub struct Pose {
-    /// Rotation, three rows of three.
+    r: [[f64; 3]; 3],
+    t: [[f64; 1]; 3],
+    rotation: UnitQuaternion<f64>,
+}
+
+/// A pose as written in JSON, before it is checked.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPose {
     #[serde(rename = "R")]
-    pub r: [[f64; 3]; 3],
-    /// Translation, three rows of one.
-    pub t: [[f64; 1]; 3],
+    r: [[f64; 3]; 3],
+    t: [[f64; 1]; 3],
+}
+
+impl TryFrom<RawPose> for Pose {
+    type Error = String;
+
+    fn try_from(raw: RawPose) -> Result<Pose, String> {
+        Pose::new(raw.r, raw.t)
+    }
+}
+
+impl From<Pose> for RawPose {
+    fn from(p: Pose) -> RawPose {
+        RawPose { r: p.r, t: p.t }
+    }
 }
 
 impl Pose {
+    /// A pose from rows of a rotation and a translation, if `r` is a rotation and all is finite.
+    pub fn new(r: [[f64; 3]; 3], t: [[f64; 1]; 3]) -> Result<Pose, String> {
+        if t.iter().flatten().any(|x| !x.is_finite()) {
+            return Err("a translation's entries must be finite numbers".to_string());
+        }
+        let rotation = crate::geometry::rotation_of(&Matrix3::from_fn(|i, j| r[i][j]))?;
+        Ok(Pose { r, t, rotation })
+    }
+
     /// The pose of a rotation about z by `angle` and a translation.
     pub fn planar(angle: f64, x: f64, y: f64, z: f64) -> Pose {
         let (s, c) = angle.sin_cos();
-        Pose { r: [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]], t: [[x], [y], [z]] }
+        let r = [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]];
+        let rotation = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), angle);
+        Pose { r, t: [[x], [y], [z]], rotation }
     }
 
-    /// As an isometry (the rotation re-orthonormalised, as recorded rotations are rounded).
+    /// The rotation's rows, as given.
+    pub fn r(&self) -> &[[f64; 3]; 3] {
+        &self.r
+    }
+
+    /// The translation's rows, as given.
+    pub fn t(&self) -> &[[f64; 1]; 3] {
+        &self.t
+    }
+
+    /// As an isometry (the rotation the nearest exact one, as recorded rotations are rounded).
     pub fn isometry(&self) -> Isometry3<f64> {
-        let m = Matrix3::from_fn(|i, j| self.r[i][j]);
-        let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix(&m));
-        Isometry3::from_parts(Translation3::new(self.t[0][0], self.t[1][0], self.t[2][0]), rotation)
+        Isometry3::from_parts(Translation3::new(self.t[0][0], self.t[1][0], self.t[2][0]), self.rotation)
     }
 
-    /// From values `R` and `t` (3x3 and 3x1 matrices or nested lists), if they have that shape.
+    /// From values `R` and `t` (3x3 and 3x1 matrices), if they have that shape and make a pose.
     pub fn from_values(r: &Value, t: &Value) -> Option<Pose> {
         let r = matrix(r, 3, 3)?;
         let t = matrix(t, 3, 1)?;
-        Some(Pose { r: [[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]], t: [[t[0]], [t[1]], [t[2]]] })
+        Pose::new([[r[0], r[1], r[2]], [r[3], r[4], r[5]], [r[6], r[7], r[8]]], [[t[0]], [t[1]], [t[2]]]).ok()
     }
 
     /// `R` and `t` as matrix values.

@@ -50,15 +50,34 @@ impl Value {
         }
     }
 
+    /// Whether every number in it is finite (lists, matrices and poses searched through).
+    pub fn is_finite(&self) -> bool {
+        match self {
+            Value::Float(f) => f.is_finite(),
+            Value::List(items) => items.iter().all(Value::is_finite),
+            Value::Matrix(m) => m.iter().all(|x| x.is_finite()),
+            Value::Pose(p) => p.to_homogeneous().iter().all(|x| x.is_finite()),
+            Value::Sym(_) | Value::Int(_) | Value::Bool(_) => true,
+        }
+    }
+
     /// A symbol value from a canonical name.
     pub fn sym(name: &str) -> Value {
         Value::Sym(Symbol::intern(name))
     }
 }
 
-/// The integer a float stands for, when it is integral: `2.0` and `2` are the same number.
+/// The integer a float stands for, when it is integral and in range: `2.0` and `2` are the
+/// same number. (The conversion is exact: an integral float in range is an `i64`.)
 fn integral(f: f64) -> Option<i64> {
-    (f.fract() == 0.0 && f.abs() < 9.0e15).then_some(f as i64)
+    // 2^63 is exact as a float; `-0.0` is the integer 0.
+    const LIMIT: f64 = 9_223_372_036_854_775_808.0;
+    (f.fract() == 0.0 && (-LIMIT..LIMIT).contains(&f)).then_some(f as i64)
+}
+
+/// The bits a float hashes by: `-0.0` like `0.0`, since they are equal.
+fn float_bits(x: f64) -> u64 {
+    (x + 0.0).to_bits()
 }
 
 impl PartialEq for Value {
@@ -71,12 +90,15 @@ impl PartialEq for Value {
             (Value::Bool(a), Value::Bool(b)) => a == b,
             (Value::List(a), Value::List(b)) => a == b,
             (Value::Matrix(a), Value::Matrix(b)) => a == b,
-            (Value::Pose(a), Value::Pose(b)) => a == b,
+            // A rotation's quaternion q and -q are the same rotation: compare the matrices.
+            (Value::Pose(a), Value::Pose(b)) => a.to_homogeneous() == b.to_homogeneous(),
             _ => false,
         }
     }
 }
 
+/// Values are finite wherever they enter (files, JSON, hook results), so `==` is an
+/// equivalence: no NaN is ever compared.
 impl Eq for Value {}
 
 impl Hash for Value {
@@ -93,11 +115,11 @@ impl Hash for Value {
             Value::List(items) => (4u8, items.as_ref()).hash(state),
             Value::Matrix(m) => {
                 (5u8, m.nrows(), m.ncols()).hash(state);
-                m.iter().for_each(|x| x.to_bits().hash(state));
+                m.iter().for_each(|x| float_bits(*x).hash(state));
             }
             Value::Pose(p) => {
                 6u8.hash(state);
-                p.to_homogeneous().iter().for_each(|x| x.to_bits().hash(state));
+                p.to_homogeneous().iter().for_each(|x| float_bits(*x).hash(state));
             }
         }
     }

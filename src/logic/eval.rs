@@ -154,11 +154,11 @@ impl<'a> Evaluator<'a> {
             }
         }
         match (hook.f)(&args) {
-            Ok(Value::Float(f)) if !f.is_finite() => Err(EvalError::Hook {
+            Ok(v) if !v.is_finite() => Err(EvalError::Hook {
                 hook: hook.name.to_string(),
                 span: call.span,
                 args: render(&args),
-                message: format!("returned a non-finite number ({f})"),
+                message: format!("returned a value with a number that is not finite ({v})"),
             }),
             Ok(v) => Ok(v),
             Err(e) => {
