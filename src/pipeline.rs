@@ -44,6 +44,11 @@ pub struct Loaded {
 }
 
 impl Loaded {
+    /// The problems read from the source of this name (the path as given).
+    pub fn problems_from(&self, name: &str) -> impl Iterator<Item = &LoadedProblem> {
+        self.problems.iter().filter(move |p| self.sources[p.source].name == name)
+    }
+
     /// Whether any diagnostic is an error.
     pub fn has_errors(&self) -> bool {
         self.diagnostics.iter().any(|(_, d)| !d.is_warning())
@@ -56,7 +61,8 @@ impl Loaded {
 }
 
 /// Parses and checks every file; problems are checked against the domains among them, and
-/// their facts count as producers of predicates for the domain's "can never hold" warning.
+/// their facts count as producers of predicates for the domain's "can never hold" warning. A
+/// source given twice (same name, same text) is read once.
 ///
 /// ```
 /// use htnc::explain::{Options, Parsimony, explain, observations};
@@ -75,6 +81,12 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
     let mut diagnostics: Vec<(usize, HtncError)> = Vec::new();
     let mut files = Vec::with_capacity(sources.len());
     for (i, source) in sources.iter().enumerate() {
+        // A file given twice (`htnc plan f.htn f.htn`, a domain and its problems in one file)
+        // is read once.
+        if sources[..i].iter().any(|s| s.name == source.name && s.text == source.text) {
+            files.push(ast::File::default());
+            continue;
+        }
         let parsed = syntax::parse(source);
         diagnostics.extend(parsed.errors.into_iter().map(|e| (i, e.into())));
         files.push(parsed.file);

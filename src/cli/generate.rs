@@ -39,7 +39,7 @@ impl Generate {
             return Err(CliError::Usage(format!("{} holds no domain", self.domain.display())));
         };
         let candidates: Vec<&htnc::ir::Problem> =
-            loaded.problems.iter().filter(|p| p.source == 1).map(|p| &p.problem).collect();
+            loaded.problems_from(&self.problems.display().to_string()).map(|p| &p.problem).collect();
         if candidates.is_empty() {
             return Err(CliError::Usage(format!("{} holds no problem", self.problems.display())));
         }

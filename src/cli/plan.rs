@@ -54,7 +54,7 @@ impl Plan {
         if common::report(&loaded, false) {
             return Ok(ExitCode::from(1));
         }
-        let from_file: Vec<_> = loaded.problems.iter().filter(|p| p.source == 1).collect();
+        let from_file: Vec<_> = loaded.problems_from(&self.problem.display().to_string()).collect();
         let chosen = match &self.name {
             Some(n) => from_file.iter().find(|p| p.problem.name.as_str() == htnc::syntax::canonical(n)),
             None if from_file.len() == 1 => from_file.first(),
