@@ -46,7 +46,7 @@ fn bench(c: &mut Criterion) {
             let g = s["goal"].as_array().expect("goal");
             let task = d.task(Symbol::intern(g[0].as_str().expect("name"))).expect("task");
             let args = g[1..].iter().map(|a| Term::Const(Value::from_json(a).expect("value"))).collect();
-            (facts(&init), Network::Task(TaskTemplate { task, args, span: Default::default() }))
+            (facts(&init), Network::sequence(vec![TaskTemplate { task, args, span: Default::default() }]))
         })
         .collect();
     c.bench_function("plan/monroe-100-goals", |b| {

@@ -16,6 +16,7 @@ pub mod output;
 pub mod pipeline;
 pub mod planner;
 pub mod source;
+pub mod stack;
 pub mod suggest;
 pub mod syntax;
 pub mod tree;

@@ -39,3 +39,21 @@ pub enum Tree {
         children: Vec<Tree>,
     },
 }
+
+impl Tree {
+    /// The first observation or action it covers.
+    pub fn start(&self) -> u32 {
+        match self {
+            Tree::Action { at, .. } => *at,
+            Tree::Task { start, .. } => *start,
+        }
+    }
+
+    /// One past the last observation or action it covers.
+    pub fn end(&self) -> u32 {
+        match self {
+            Tree::Action { at, .. } => at + 1,
+            Tree::Task { end, .. } => *end,
+        }
+    }
+}

@@ -4,6 +4,8 @@
 
 mod common;
 
+use htnc::explain::Count;
+
 use htnc::explain::{Parsimony, smile};
 
 #[test]
@@ -18,7 +20,11 @@ fn table_i_and_the_ground_truth() {
         let obs = common::observations(&d, &text);
         assert_eq!(obs.len(), n, "{demo}: N");
         let e = common::explain(&d, &obs, Parsimony::MinCardinality);
-        assert_eq!((e.counts.top_level, e.counts.min_cardinality), (Some(tl), Some(mc)), "{demo}: TL and MC");
+        assert_eq!(
+            (&e.counts.top_level, &e.counts.min_cardinality),
+            (&Some(Count::Small(tl)), &Some(Count::Small(mc))),
+            "{demo}: TL and MC"
+        );
         let truth = smile::ground_truth(&json, &d.domain).expect("ground truth");
         let found = e.covers.iter().any(|cover| {
             cover.len() == truth.len()

@@ -2,6 +2,8 @@
 
 mod common;
 
+use htnc::explain::Count;
+
 use std::collections::BTreeSet;
 
 use htnc::explain::{Parsimony, Status, tree};
@@ -20,9 +22,9 @@ fn fig_2e_top_level_covers() {
     let expected =
         set(&[&["(u1) [0,4)"], &["(u2) [0,4)"], &["(v1) [0,2)", "(v4) [2,4)"], &["(v2) [0,2)", "(v3) [2,4)"]]);
     assert_eq!(common::cover_set(&d, &e), expected);
-    assert_eq!(e.counts.top_level, Some(4));
+    assert_eq!(e.counts.top_level, Some(Count::Small(4)));
     assert_eq!(e.counts.cardinality, Some(1));
-    assert_eq!(e.counts.min_cardinality, Some(2));
+    assert_eq!(e.counts.min_cardinality, Some(Count::Small(2)));
 }
 
 #[test]
@@ -36,7 +38,10 @@ fn gmr_top_level_and_minimum_cardinality_covers() {
     assert_eq!(d.causes.max_len, 3);
     let mc = common::explain(&d, &obs, Parsimony::MinCardinality);
     assert_eq!(common::cover_set(&d, &mc), set(&[&["(t) [0,6)"]]));
-    assert_eq!((mc.counts.top_level, mc.counts.min_cardinality, mc.counts.selected), (Some(3), Some(1), Some(1)));
+    assert_eq!(
+        (&mc.counts.top_level, &mc.counts.min_cardinality, &mc.counts.selected),
+        (&Some(Count::Small(3)), &Some(Count::ONE), &Some(Count::ONE))
+    );
 }
 
 #[test]
@@ -66,7 +71,7 @@ fn blocks_tower_is_explained_as_two_moves() {
     let o = common::observations(&d, &text);
     let e = common::explain(&d, &o, Parsimony::MinCardinality);
     assert_eq!(common::cover_set(&d, &e), set(&[&["(move a b) [0,4)", "(move c a) [4,6)"]]));
-    assert_eq!(e.counts.top_level, Some(2));
+    assert_eq!(e.counts.top_level, Some(Count::Small(2)));
 }
 
 #[test]
@@ -119,7 +124,7 @@ fn a_cover_limit_is_honoured_and_reported() {
     let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
     assert_eq!(e.status, Status::CoverLimit);
     assert_eq!(e.covers.len(), 2);
-    assert_eq!(e.counts.top_level, Some(4), "counts stay exact");
+    assert_eq!(e.counts.top_level, Some(Count::Small(4)), "counts stay exact");
 }
 
 #[test]
@@ -164,7 +169,7 @@ fn every_parsimony_criterion_on_gmr() {
     ] {
         let e = common::explain(&d, &obs, criterion);
         assert_eq!(common::cover_set(&d, &e), expected, "{criterion:?}");
-        assert_eq!(e.counts.selected, Some(expected.len() as u128), "{criterion:?}");
+        assert_eq!(e.counts.selected, Some(Count::from(expected.len())), "{criterion:?}");
     }
 }
 

@@ -139,13 +139,13 @@ proptest! {
 
         let tl = common::explain(&d, &o, Parsimony::TopLevel);
         prop_assert_eq!(common::cover_set(&d, &tl), as_strings(&r, &expected), "relation:\n{}", source(&r));
-        prop_assert_eq!(tl.counts.top_level, Some(expected.len() as u128));
+        prop_assert_eq!(&tl.counts.top_level, &Some(htnc::explain::Count::from(expected.len())));
 
         let mc = common::explain(&d, &o, Parsimony::MinCardinality);
         let min = expected.iter().map(Vec::len).min();
         let minimal: BTreeSet<Cover> = expected.iter().filter(|c| Some(c.len()) == min).cloned().collect();
         prop_assert_eq!(mc.counts.cardinality, min.map(|m| m as i64));
-        prop_assert_eq!(mc.counts.min_cardinality, Some(minimal.len() as u128));
+        prop_assert_eq!(&mc.counts.min_cardinality, &Some(htnc::explain::Count::from(minimal.len())));
         prop_assert_eq!(common::cover_set(&d, &mc), as_strings(&r, &minimal));
     }
 }

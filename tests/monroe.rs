@@ -10,7 +10,7 @@ fn goal(d: &htnc::CompiledDomain, goal: &serde_json::Value) -> Network {
     let items = goal.as_array().expect("goal");
     let task = d.domain.task(Symbol::intern(items[0].as_str().expect("name"))).expect("goal task");
     let args = items[1..].iter().map(|a| Term::Const(Value::from_json(a).expect("value"))).collect();
-    Network::Task(TaskTemplate { task, args, span: Default::default() })
+    Network::sequence(vec![TaskTemplate { task, args, span: Default::default() }])
 }
 
 #[test]

@@ -72,3 +72,77 @@ proptest! {
         parse_and_check(&text[..end]);
     }
 }
+
+/// A domain whose `(count N)` plans N actions by right recursion: a tree as deep as the plan.
+const COUNTDOWN: &str = "(defdomain countdown
+  ((:operator (!tick ?n) () () ((ticked ?n)))
+   (:method (count ?n) done ((<= ?n 0)) () more () ((!tick ?n) (count (- ?n 1))))))";
+
+/// Runs `f` on a thread with a 2 MiB stack, as a library caller's thread might have.
+fn on_small_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+    std::thread::Builder::new().stack_size(2 << 20).spawn(f).expect("spawn").join().expect("no stack overflow")
+}
+
+#[test]
+fn a_ten_thousand_step_plan_fits_a_two_megabyte_stack() {
+    let plan = on_small_stack(|| {
+        let d = common::compile("countdown.htn", COUNTDOWN);
+        let task = d.domain.task(htnc::ir::Symbol::intern("count")).expect("count");
+        let goal = htnc::ir::TaskTemplate {
+            task,
+            args: Box::new([htnc::ir::Term::Const(htnc::ir::Value::Int(10_000))]),
+            span: Default::default(),
+        };
+        let network = htnc::ir::Network::sequence(vec![goal]);
+        let outcome = htnc::planner::plan(
+            &d.domain,
+            htnc::logic::State::new(&d.domain),
+            &network,
+            &htnc::planner::Options::default(),
+        )
+        .expect("plan");
+        let plan = outcome.plans.into_iter().next().expect("a plan");
+        // Rendering walks the whole tree too.
+        let mut text = String::new();
+        htnc::output::trees::tree_text(&d.domain, &plan.trees[0], 0, &mut text);
+        (plan.actions.len(), text.lines().count())
+    });
+    assert_eq!(plan, (10_000, 20_001));
+}
+
+#[test]
+fn a_five_thousand_action_explanation_fits_a_two_megabyte_stack() {
+    let counts = on_small_stack(|| {
+        let d = common::compile("countdown.htn", COUNTDOWN);
+        let actions: Vec<serde_json::Value> = (0..5_000).map(|i| serde_json::json!(["!tick", 5_000 - i])).collect();
+        let obs = common::observations(&d, &serde_json::json!({ "actions": actions }).to_string());
+        let e = common::explain(&d, &obs, htnc::explain::Parsimony::MinCardinality);
+        let view = htnc::output::explanation::View { domain: &d.domain, causes: &d.causes, obs: &obs, explanation: &e };
+        (e.counts.cardinality, view.text().lines().count())
+    });
+    // The counts, then the cover's tree: 5,000 actions and 5,001 `count` nodes.
+    assert_eq!(counts, (Some(1), 5 + 10_001));
+}
+
+#[test]
+fn a_recursion_that_only_deepens_ends_with_a_depth_limit() {
+    let dir = common::scratch("deepening");
+    for (name, method) in [("direct", "((r))"), ("left", "((r) (!a))")] {
+        let path = dir.join(format!("{name}.htn"));
+        let text =
+            format!("(defdomain d ((:operator (!a) () () ()) (:method (r) () {method})))\n(defproblem p d () ((r)))");
+        std::fs::write(&path, text).expect("write");
+        let p = path.to_str().expect("path");
+        for extra in [&[][..], &["--timeout", "5"][..]] {
+            let run = common::htnc(&[&["plan", p, p, "--format", "json"][..], extra].concat());
+            assert_eq!(run.code, 1, "{name} {extra:?}: {}", run.stderr);
+            let json: serde_json::Value = serde_json::from_str(&run.stdout).expect("JSON");
+            assert_eq!(json["status"], "depth-limit", "{name} {extra:?}");
+        }
+        let out = dir.join("out.jsonl");
+        let run =
+            common::htnc(&["generate", p, p, "--count", "1", "--max-depth", "50", "-o", out.to_str().expect("path")]);
+        assert_eq!(run.code, 1, "generate {name}: {}", run.stderr);
+        assert!(run.stderr.contains("1000 cut by the depth limit"), "generate {name}: {}", run.stderr);
+    }
+}

@@ -9,7 +9,7 @@ use proptest::prelude::*;
 fn task(d: &htnc::CompiledDomain, name: &str, args: &[&str]) -> Network {
     let id = d.domain.task(htnc::ir::Symbol::intern(name)).expect("task");
     let args = args.iter().map(|a| Term::Const(Value::sym(a))).collect();
-    Network::Ordered(Box::new([Network::Task(TaskTemplate { task: id, args, span: Default::default() })]))
+    Network::sequence(vec![TaskTemplate { task: id, args, span: Default::default() }])
 }
 
 fn fact(pred: &str, args: &[&str]) -> Fact {

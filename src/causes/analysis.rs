@@ -19,7 +19,7 @@ pub fn nullable(domain: &Domain) -> Vec<bool> {
                 domain.methods[m.index()]
                     .branches
                     .iter()
-                    .any(|b| b.subtasks.templates().iter().all(|c| nullable[c.task.index()]))
+                    .any(|b| b.subtasks.tasks().iter().all(|c| nullable[c.task.index()]))
             });
             if can {
                 nullable[t] = true;
@@ -93,7 +93,7 @@ pub fn may_be_unknown(domain: &Domain) -> Vec<Vec<bool>> {
 /// Variables passed to children at positions that are never unknown.
 fn fixed_by_children(branch: &Branch, unknown: &[Vec<bool>]) -> Vec<VarId> {
     let mut fixed = Vec::new();
-    for child in branch.subtasks.templates() {
+    for child in branch.subtasks.tasks() {
         for (j, a) in child.args.iter().enumerate() {
             if let Term::Var(v) = a {
                 if !unknown[child.task.index()][j] {

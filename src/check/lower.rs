@@ -162,42 +162,26 @@ fn lower_ground_network(
     hooks: &Hooks,
     errors: &mut Vec<CheckError>,
 ) -> Option<ir::Network> {
-    match net {
-        ast::Network::Task(atom) => {
-            let name = Symbol::intern(&atom.name.text);
-            let Some(task) = domain.task(name) else {
-                errors.push(unknown_task(&atom.name, domain.tasks.iter().map(|t| t.name.as_str())));
-                return None;
-            };
-            let def = &domain.tasks[task.index()];
-            if def.arity != atom.args.len() {
-                errors.push(CheckError::ArityMismatch {
-                    name: atom.name.text.clone(),
-                    expected: def.arity,
-                    found: atom.args.len(),
-                    span: atom.span,
-                    defined: def.span,
-                });
-                return None;
-            }
-            let args = ground_args(&atom.args, "tasks", hooks, errors)?;
-            Some(ir::Network::Task(ir::TaskTemplate {
-                task,
-                args: args.iter().cloned().map(Term::Const).collect(),
+    super::network::lower(net, &mut |atom| {
+        let name = Symbol::intern(&atom.name.text);
+        let Some(task) = domain.task(name) else {
+            errors.push(unknown_task(&atom.name, domain.tasks.iter().map(|t| t.name.as_str())));
+            return None;
+        };
+        let def = &domain.tasks[task.index()];
+        if def.arity != atom.args.len() {
+            errors.push(CheckError::ArityMismatch {
+                name: atom.name.text.clone(),
+                expected: def.arity,
+                found: atom.args.len(),
                 span: atom.span,
-            }))
+                defined: def.span,
+            });
+            return None;
         }
-        ast::Network::Ordered(items, _) | ast::Network::Unordered(items, _) => {
-            let lowered: Vec<Option<ir::Network>> =
-                items.iter().map(|n| lower_ground_network(n, domain, hooks, errors)).collect();
-            let lowered: Box<[ir::Network]> = lowered.into_iter().collect::<Option<_>>()?;
-            Some(if matches!(net, ast::Network::Ordered(..)) {
-                ir::Network::Ordered(lowered)
-            } else {
-                ir::Network::Unordered(lowered)
-            })
-        }
-    }
+        let args = ground_args(&atom.args, "tasks", hooks, errors)?;
+        Some(ir::TaskTemplate { task, args: args.iter().cloned().map(Term::Const).collect(), span: atom.span })
+    })
 }
 
 fn unknown_task<'a>(name: &ast::Name, known: impl IntoIterator<Item = &'a str>) -> CheckError {
@@ -629,41 +613,32 @@ impl<'a> Lowerer<'a> {
     }
 
     fn network(&mut self, net: &ast::Network, scope: &mut Scope) -> Option<ir::Network> {
-        match net {
-            ast::Network::Task(atom) => {
-                let name = Symbol::intern(&atom.name.text);
-                let Some(&task) = self.task_index.get(&name) else {
-                    let known: Vec<&'static str> = self.tasks.iter().map(|t| t.name.as_str()).collect();
-                    self.errors.push(unknown_task(&atom.name, known));
-                    return None;
-                };
-                let def = &self.tasks[task.index()];
-                if def.arity != atom.args.len() {
-                    let (expected, defined) = (def.arity, def.span);
-                    self.errors.push(CheckError::ArityMismatch {
-                        name: atom.name.text.clone(),
-                        expected,
-                        found: atom.args.len(),
-                        span: atom.span,
-                        defined,
-                    });
-                    return None;
-                }
-                let args: Vec<Option<Term>> =
-                    atom.args.iter().map(|a| self.term(a, scope, Some("used in a subtask"))).collect();
-                let args: Box<[Term]> = args.into_iter().collect::<Option<_>>()?;
-                Some(ir::Network::Task(ir::TaskTemplate { task, args, span: atom.span }))
-            }
-            ast::Network::Ordered(items, _) | ast::Network::Unordered(items, _) => {
-                let lowered: Vec<Option<ir::Network>> = items.iter().map(|n| self.network(n, scope)).collect();
-                let lowered: Box<[ir::Network]> = lowered.into_iter().collect::<Option<_>>()?;
-                Some(if matches!(net, ast::Network::Ordered(..)) {
-                    ir::Network::Ordered(lowered)
-                } else {
-                    ir::Network::Unordered(lowered)
-                })
-            }
+        super::network::lower(net, &mut |atom| self.subtask(atom, scope))
+    }
+
+    fn subtask(&mut self, atom: &ast::Atom, scope: &mut Scope) -> Option<ir::TaskTemplate> {
+        let name = Symbol::intern(&atom.name.text);
+        let Some(&task) = self.task_index.get(&name) else {
+            let known: Vec<&'static str> = self.tasks.iter().map(|t| t.name.as_str()).collect();
+            self.errors.push(unknown_task(&atom.name, known));
+            return None;
+        };
+        let def = &self.tasks[task.index()];
+        if def.arity != atom.args.len() {
+            let (expected, defined) = (def.arity, def.span);
+            self.errors.push(CheckError::ArityMismatch {
+                name: atom.name.text.clone(),
+                expected,
+                found: atom.args.len(),
+                span: atom.span,
+                defined,
+            });
+            return None;
         }
+        let args: Vec<Option<Term>> =
+            atom.args.iter().map(|a| self.term(a, scope, Some("used in a subtask"))).collect();
+        let args: Box<[Term]> = args.into_iter().collect::<Option<_>>()?;
+        Some(ir::TaskTemplate { task, args, span: atom.span })
     }
 
     fn lower_axiom(&mut self, a: &ast::Axiom) {

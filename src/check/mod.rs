@@ -2,6 +2,7 @@
 
 mod error;
 mod lower;
+mod network;
 
 pub use error::CheckError;
 pub use lower::{lower, lower_problem};

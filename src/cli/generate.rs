@@ -3,6 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Duration;
 
 use htnc::diagnostics::render;
 use htnc::output::plan::session_json;
@@ -27,6 +28,12 @@ pub struct Generate {
     /// Output file (JSON lines).
     #[arg(short, long)]
     output: PathBuf,
+    /// Stop each planning attempt after this many seconds (it then counts as no plan).
+    #[arg(long, value_name = "S", value_parser = common::seconds)]
+    timeout: Option<Duration>,
+    /// Do not refine tasks deeper than this in the tree.
+    #[arg(long)]
+    max_depth: Option<usize>,
 }
 
 impl Generate {
@@ -43,15 +50,16 @@ impl Generate {
         if candidates.is_empty() {
             return Err(CliError::Usage(format!("{} holds no problem", self.problems.display())));
         }
-        if let Some(p) = candidates.iter().find(|p| p.tasks.templates().len() != 1) {
+        if let Some(p) = candidates.iter().find(|p| p.tasks.tasks().len() != 1) {
             return Err(CliError::Usage(format!(
                 "problem `{}` has {} top-level tasks; a candidate goal is one task",
                 p.name,
-                p.tasks.templates().len()
+                p.tasks.tasks().len()
             )));
         }
-        let sessions = match corpus::generate(&d.domain, &candidates, self.count, self.seed) {
-            Ok(s) => s,
+        let limits = corpus::Limits { timeout: self.timeout, max_depth: self.max_depth };
+        let generated = match corpus::generate(&d.domain, &candidates, self.count, self.seed, limits) {
+            Ok(g) => g,
             Err(e) => {
                 eprint!("{}", render(&e, &loaded.sources[d.source], common::style()));
                 return Ok(ExitCode::from(1));
@@ -59,12 +67,22 @@ impl Generate {
         };
         let io = |source| CliError::Io { path: self.output.display().to_string(), source };
         let mut out = std::io::BufWriter::new(std::fs::File::create(&self.output).map_err(io)?);
-        for s in &sessions {
+        for s in &generated.sessions {
             let line = session_json(&d.domain, candidates[s.problem], s);
             writeln!(out, "{line}").map_err(io)?;
         }
         out.flush().map_err(io)?;
-        eprintln!("wrote {} sessions to {}", sessions.len(), self.output.display());
+        eprintln!("wrote {} sessions to {}", generated.sessions.len(), self.output.display());
+        let m = generated.misses;
+        if m.total() > 0 {
+            eprintln!(
+                "note: {} attempts found no plan and drew another goal: {} without one, {} cut by the depth limit, {} out of time",
+                m.total(),
+                m.no_plan,
+                m.depth_limit,
+                m.timed_out
+            );
+        }
         Ok(ExitCode::SUCCESS)
     }
 }

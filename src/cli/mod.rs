@@ -87,14 +87,19 @@ mod tests {
     use clap::CommandFactory;
 
     /// Every flag that takes a time limit: its long name says so.
-    fn duration_flags() -> Vec<(String, String, usize)> {
+    fn duration_flags() -> Vec<(String, String, usize, Vec<String>)> {
         let cli = super::Cli::command();
         let mut out = Vec::new();
         for sub in cli.get_subcommands() {
             let positionals = sub.get_positionals().filter(|a| a.is_required_set()).count();
+            let required: Vec<String> = sub
+                .get_opts()
+                .filter(|a| a.is_required_set())
+                .filter_map(|a| a.get_long().map(|l| format!("--{l}=1")))
+                .collect();
             for arg in sub.get_arguments() {
                 if let Some(long) = arg.get_long().filter(|l| l.contains("timeout")) {
-                    out.push((sub.get_name().to_string(), long.to_string(), positionals));
+                    out.push((sub.get_name().to_string(), long.to_string(), positionals, required.clone()));
                 }
             }
         }
@@ -102,8 +107,10 @@ mod tests {
     }
 
     fn parse(sub: &str, flag: &str, positionals: usize, value: &str) -> Result<Option<Duration>, String> {
+        let required = duration_flags().into_iter().find(|f| f.0 == sub && f.1 == flag).map(|f| f.3);
         let mut args = vec!["htnc".to_string(), sub.to_string()];
         args.extend((0..positionals).map(|i| format!("file{i}")));
+        args.extend(required.unwrap_or_default());
         args.push(format!("--{flag}={value}"));
         let matches = super::Cli::command().try_get_matches_from(args).map_err(|e| e.to_string())?;
         let (_, sub_matches) = matches.subcommand().expect("a subcommand");
@@ -113,8 +120,8 @@ mod tests {
     #[test]
     fn every_duration_flag_is_validated_by_clap_and_names_itself() {
         let flags = duration_flags();
-        assert!(flags.len() >= 4, "plan, explain, imitate and eval take time limits: {flags:?}");
-        for (sub, flag, positionals) in &flags {
+        assert!(flags.len() >= 5, "plan, explain, imitate, eval and generate take time limits: {flags:?}");
+        for (sub, flag, positionals, _) in &flags {
             assert_eq!(parse(sub, flag, *positionals, "2.5"), Ok(Some(Duration::from_millis(2500))), "{sub} --{flag}");
             assert_eq!(parse(sub, flag, *positionals, "0"), Ok(Some(Duration::ZERO)), "{sub} --{flag}");
             // Too large for any deadline: no deadline, never a panic.

@@ -12,7 +12,7 @@ pub use corpus::{CorpusError, Session, read_corpus, read_facts};
 pub use report::{Histogram, Report, TimeStats, peak_memory};
 
 use crate::causes::Causes;
-use crate::explain::{self, Options, Parsimony};
+use crate::explain::{self, Count, Options, Parsimony};
 use crate::ir::{Domain, Fact};
 use crate::tree::Intention;
 
@@ -63,9 +63,9 @@ pub struct Outcome {
     /// Number of observed actions.
     pub actions: usize,
     /// Exact number of top-level covers (complete sessions).
-    pub top_level: Option<u128>,
+    pub top_level: Option<Count>,
     /// Exact number of minimum-cardinality covers (complete sessions).
-    pub min_cardinality: Option<u128>,
+    pub min_cardinality: Option<Count>,
     /// The ground-truth goal is a top-level cover.
     pub truth_in_top_level: bool,
     /// The ground-truth goal is a minimum-cardinality cover.

@@ -4,6 +4,7 @@ use indexmap::IndexMap;
 use serde::Serialize;
 
 use super::{Miss, Outcome, Status};
+use crate::explain::Count;
 
 /// A count and its share of a total.
 #[derive(Clone, Copy, Debug, Serialize)]
@@ -35,20 +36,25 @@ pub struct Subset {
 #[derive(Clone, Debug, Serialize)]
 pub struct Histogram {
     /// `(low, high_exclusive, count)` per bin, from 1 up to the largest value.
-    pub bins: Vec<(u128, u128, usize)>,
+    pub bins: Vec<(Count, Count, usize)>,
 }
 
 impl Histogram {
-    fn of(values: impl Iterator<Item = u128>) -> Histogram {
+    fn of<'a>(values: impl Iterator<Item = &'a Count>) -> Histogram {
         let mut counts: Vec<usize> = Vec::new();
-        for v in values.filter(|&v| v > 0) {
-            let k = (127 - v.leading_zeros()) as usize;
+        for v in values.filter(|v| !v.is_zero()) {
+            let k = (v.bits() - 1) as usize;
             if counts.len() <= k {
                 counts.resize(k + 1, 0);
             }
             counts[k] += 1;
         }
-        Histogram { bins: counts.into_iter().enumerate().map(|(k, c)| (1u128 << k, 1u128 << (k + 1), c)).collect() }
+        let bins = counts
+            .into_iter()
+            .enumerate()
+            .map(|(k, c)| (Count::power_of_two(k as u64), Count::power_of_two(k as u64 + 1), c))
+            .collect();
+        Histogram { bins }
     }
 }
 
@@ -139,12 +145,12 @@ impl Report {
             errors: count(&|o| o.status == Status::Error),
             truth_in_top_level: Rate::of(count(&|o| o.truth_in_top_level), n),
             truth_in_min_cardinality: Rate::of(count(&|o| o.truth_in_min_cardinality), n),
-            exactly_one_min_cardinality: Rate::of(count(&|o| o.min_cardinality == Some(1)), n),
+            exactly_one_min_cardinality: Rate::of(count(&|o| o.min_cardinality == Some(Count::ONE)), n),
             sequential: subset(outcomes.iter().filter(|o| o.sequential == Some(true))),
             other: subset(outcomes.iter().filter(|o| o.sequential != Some(true))),
             misses,
-            top_level_histogram: Histogram::of(outcomes.iter().filter_map(|o| o.top_level)),
-            min_cardinality_histogram: Histogram::of(outcomes.iter().filter_map(|o| o.min_cardinality)),
+            top_level_histogram: Histogram::of(outcomes.iter().filter_map(|o| o.top_level.as_ref())),
+            min_cardinality_histogram: Histogram::of(outcomes.iter().filter_map(|o| o.min_cardinality.as_ref())),
             seconds_per_session: TimeStats {
                 mean: if n == 0 { 0.0 } else { times.iter().sum::<f64>() / n as f64 },
                 median: quantile(&times, 0.5),
@@ -194,9 +200,9 @@ impl Report {
         ] {
             out.push_str(&format!("sessions by number of {title}:\n"));
             let widest = h.bins.iter().map(|b| b.2).max().unwrap_or(0).max(1);
-            for &(lo, hi, c) in &h.bins {
+            for (lo, hi, c) in &h.bins {
                 let bar = "#".repeat((c * 40).div_ceil(widest));
-                out.push_str(&format!("  {:>8}..{:<8} {:>6} {bar}\n", lo, hi - 1, c));
+                out.push_str(&format!("  {:>8}..{:<8} {:>6} {bar}\n", lo, hi.decremented(), c));
             }
         }
         let t = self.seconds_per_session;
@@ -232,7 +238,7 @@ impl Report {
                     .y_label_area_size(50)
                     .build_cartesian_2d((0..bins).into_segmented(), 0..top + top / 10 + 1)
                     .map_err(|e| e.to_string())?;
-                let labels: Vec<String> = h.bins.iter().map(|b| format!("2^{}", b.0.trailing_zeros())).collect();
+                let labels: Vec<String> = h.bins.iter().map(|b| format!("2^{}", b.0.bits() - 1)).collect();
                 chart
                     .configure_mesh()
                     .x_desc("covers (log2 bins)")

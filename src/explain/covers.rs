@@ -10,6 +10,7 @@
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 
+use super::count::Count;
 use super::table::{Cx, Interrupted, Node, NodeId, Table};
 use crate::deadline::Deadline;
 
@@ -88,9 +89,9 @@ pub struct State {
     /// Where its edges lie in `Graph::edges`.
     edges: std::ops::Range<u32>,
     /// Number of top-level completions from here.
-    pub count: u128,
+    pub count: Count,
     best: [i64; 5],
-    best_count: [u128; 5],
+    best_count: [Count; 5],
 }
 
 /// The state graph.
@@ -113,14 +114,14 @@ impl Graph {
     }
 
     /// Number of top-level covers.
-    pub fn count(&self) -> u128 {
-        self.states.first().map_or(0, |s| s.count)
+    pub fn count(&self) -> Count {
+        self.states.first().map_or(Count::ZERO, |s| s.count.clone())
     }
 
     /// The optimum of an objective over top-level covers and how many covers attain it.
-    pub fn optimum(&self, o: Objective) -> Option<(i64, u128)> {
+    pub fn optimum(&self, o: Objective) -> Option<(i64, Count)> {
         let s = self.states.first()?;
-        (s.count > 0).then(|| (s.best[o.index()], s.best_count[o.index()]))
+        (!s.count.is_zero()).then(|| (s.best[o.index()], s.best_count[o.index()].clone()))
     }
 
     /// Whether this sequence of roots is a top-level cover.
@@ -138,7 +139,7 @@ impl Graph {
 
     /// Covers in order, lazily: all top-level ones, or those optimal for an objective.
     pub fn covers<'g>(&'g self, table: &'g Table, objective: Option<Objective>) -> CoverIter<'g> {
-        let stack = if self.count() > 0 { vec![(0, 0)] } else { Vec::new() };
+        let stack = if self.count().is_zero() { Vec::new() } else { vec![(0, 0)] };
         CoverIter { graph: self, table, objective, stack, path: Vec::new() }
     }
 }
@@ -198,7 +199,7 @@ pub fn build(cx: &Cx<'_>, table: &Table, deadline: Deadline) -> Result<Graph, In
         index: FxHashMap::with_capacity_and_hasher(4 * n + 1, Default::default()),
     };
     let mut solver = Solver { cx, table, deadline, graph, ticks: 0 };
-    solver.solve(0, &[])?;
+    solver.solve()?;
     Ok(solver.graph)
 }
 
@@ -210,13 +211,103 @@ struct Solver<'a, 'c> {
     ticks: u32,
 }
 
+/// A state whose successors are being explored (the explicit stack of the depth-first
+/// search, as deep as a cover has roots).
+struct Visit {
+    id: u32,
+    window: Window,
+    /// Roots starting at the state's position not yet tried.
+    roots: std::ops::Range<NodeId>,
+    /// The root whose successor state is being explored.
+    waiting: Option<NodeId>,
+    count: Count,
+    best: [i64; 5],
+    best_count: [Count; 5],
+    next: SmallVec<[(NodeId, u32); 8]>,
+}
+
+impl Visit {
+    /// Counts the covers that continue with `root` into state `sub`.
+    fn add(&mut self, table: &Table, root: NodeId, t: u32, sub: &State) {
+        if sub.count.is_zero() {
+            return;
+        }
+        let first = self.count.is_zero();
+        for o in OBJECTIVES {
+            let k = o.index();
+            let v = o.combine(o.root_value(table.node(root)), sub.best[k]);
+            if first || o.better(v, self.best[k]) {
+                self.best[k] = v;
+                self.best_count[k] = sub.best_count[k].clone();
+            } else if v == self.best[k] {
+                self.best_count[k].add(&sub.best_count[k]);
+            }
+        }
+        self.count.add(&sub.count);
+        self.next.push((root, t));
+    }
+}
+
 impl Solver<'_, '_> {
-    fn solve(&mut self, pos: u32, window: &[NodeId]) -> Result<u32, Interrupted> {
+    /// Explores every state reachable from the start, depth first, without recursion: a cover
+    /// of N single-observation roots is a path N states long.
+    fn solve(&mut self) -> Result<(), Interrupted> {
+        let mut stack = match self.state(0, &[])? {
+            (_, false) => return Ok(()),
+            (id, true) => vec![self.visit(id, 0, &[])],
+        };
+        while let Some(v) = stack.last_mut() {
+            let mut descend = None;
+            while let Some(root) = v.roots.next() {
+                if self.mid_level(&v.window, root) {
+                    continue;
+                }
+                // The last `keep` of the window and the new root.
+                let keep = self.cx.causes.max_len.saturating_sub(1);
+                let mut w = Window::new();
+                if keep > 0 {
+                    w.extend_from_slice(&v.window[(v.window.len() + 1).saturating_sub(keep)..]);
+                    w.push(root);
+                }
+                let end = self.table.node(root).end;
+                match self.state(end, &w)? {
+                    (t, false) => v.add(self.table, root, t, &self.graph.states[t as usize]),
+                    (t, true) => {
+                        v.waiting = Some(root);
+                        descend = Some(self.visit(t, end, &w));
+                        break;
+                    }
+                }
+            }
+            if let Some(child) = descend {
+                stack.push(child);
+                continue;
+            }
+            let Some(done) = stack.pop() else { break };
+            let start = self.graph.edges.len() as u32;
+            self.graph.edges.extend(done.next.iter().copied());
+            let state = &mut self.graph.states[done.id as usize];
+            state.edges = start..self.graph.edges.len() as u32;
+            state.count = done.count;
+            state.best = done.best;
+            state.best_count = done.best_count;
+            if let Some(parent) = stack.last_mut()
+                && let Some(root) = parent.waiting.take()
+            {
+                parent.add(self.table, root, done.id, &self.graph.states[done.id as usize]);
+            }
+        }
+        Ok(())
+    }
+
+    /// The state at `pos` after `window`, and whether it is new and still to be explored
+    /// (a terminal state is complete at once).
+    fn state(&mut self, pos: u32, window: &[NodeId]) -> Result<(u32, bool), Interrupted> {
         let mut key: SmallVec<[NodeId; 5]> = SmallVec::new();
         key.push(pos);
         key.extend_from_slice(window);
         if let Some(&id) = self.graph.index.get(key.as_slice()) {
-            return Ok(id);
+            return Ok((id, false));
         }
         self.ticks += 1;
         if self.ticks % 256 == 0 && self.deadline.passed() {
@@ -224,60 +315,31 @@ impl Solver<'_, '_> {
         }
         let id = self.graph.states.len() as u32;
         let terminal = pos == self.graph.n;
+        let count = if terminal { Count::ONE } else { Count::ZERO };
         self.graph.states.push(State {
             pos,
             window: Window::from_slice(window),
             edges: 0..0,
-            count: u128::from(terminal),
+            count: count.clone(),
             best: OBJECTIVES.map(|o| if terminal { o.identity() } else { 0 }),
-            best_count: [u128::from(terminal); 5],
+            best_count: std::array::from_fn(|_| count.clone()),
         });
         self.graph.index.insert(key, id);
-        if terminal {
-            return Ok(id);
+        Ok((id, !terminal))
+    }
+
+    /// A new state's exploration.
+    fn visit(&self, id: u32, pos: u32, window: &[NodeId]) -> Visit {
+        Visit {
+            id,
+            window: Window::from_slice(window),
+            roots: self.table.starting_at(pos as usize),
+            waiting: None,
+            count: Count::ZERO,
+            best: [0; 5],
+            best_count: std::array::from_fn(|_| Count::ZERO),
+            next: SmallVec::new(),
         }
-        let keep = self.cx.causes.max_len.saturating_sub(1);
-        let mut next: SmallVec<[(NodeId, u32); 8]> = SmallVec::new();
-        let mut count = 0u128;
-        let mut best = [0i64; 5];
-        let mut best_count = [0u128; 5];
-        for root in self.table.starting_at(pos as usize) {
-            if self.mid_level(window, root) {
-                continue;
-            }
-            // The last `keep` of the window and the new root.
-            let mut w = Window::new();
-            if keep > 0 {
-                w.extend_from_slice(&window[(window.len() + 1).saturating_sub(keep)..]);
-                w.push(root);
-            }
-            let end = self.table.node(root).end;
-            let t = self.solve(end, &w)?;
-            let sub = &self.graph.states[t as usize];
-            if sub.count == 0 {
-                continue;
-            }
-            for o in OBJECTIVES {
-                let k = o.index();
-                let v = o.combine(o.root_value(self.table.node(root)), sub.best[k]);
-                if count == 0 || o.better(v, best[k]) {
-                    best[k] = v;
-                    best_count[k] = sub.best_count[k];
-                } else if v == best[k] {
-                    best_count[k] = best_count[k].saturating_add(sub.best_count[k]);
-                }
-            }
-            count = count.saturating_add(sub.count);
-            next.push((root, t));
-        }
-        let start = self.graph.edges.len() as u32;
-        self.graph.edges.extend(next);
-        let state = &mut self.graph.states[id as usize];
-        state.edges = start..self.graph.edges.len() as u32;
-        state.count = count;
-        state.best = best;
-        state.best_count = best_count;
-        Ok(id)
     }
 
     /// Whether appending `root` makes some window of ≤ M roots ending at it have a cause.

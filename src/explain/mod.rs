@@ -4,6 +4,7 @@
 //! Phase 1 (`table`) finds every singleton sub-cover of every span; phase 2 (`covers`) turns
 //! the table into a graph whose paths are the top-level covers, counted without enumerating.
 
+pub mod count;
 pub mod covers;
 pub mod observations;
 pub mod smile;
@@ -16,6 +17,7 @@ use miette::Diagnostic;
 use thiserror::Error;
 
 pub use crate::tree::Tree;
+pub use count::Count;
 pub use covers::{CoverIter, Graph, Objective};
 pub use observations::{ObservationError, Observations};
 pub use table::{Intention, Node, NodeId, Table};
@@ -95,16 +97,16 @@ impl Default for Options {
 }
 
 /// Exact counts (when the status allows).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Counts {
     /// Distinct top-level covers.
-    pub top_level: Option<u128>,
+    pub top_level: Option<Count>,
     /// Distinct minimum-cardinality covers.
-    pub min_cardinality: Option<u128>,
+    pub min_cardinality: Option<Count>,
     /// The minimum cardinality itself.
     pub cardinality: Option<i64>,
     /// Covers the chosen criterion selects.
-    pub selected: Option<u128>,
+    pub selected: Option<Count>,
 }
 
 /// The result of EXPLAIN.
@@ -199,32 +201,33 @@ pub fn explain(
             return Ok(explanation);
         }
     }
-    let graph = explanation.graph.as_ref().expect("just built");
+    let Some(graph) = explanation.graph.as_ref() else { return Ok(explanation) };
     let top_level = graph.count();
     let min_card = graph.optimum(Objective::Cardinality);
     explanation.counts = Counts {
-        top_level: Some(top_level),
-        min_cardinality: Some(min_card.map_or(0, |(_, c)| c)),
+        top_level: Some(top_level.clone()),
+        min_cardinality: Some(min_card.as_ref().map_or(Count::ZERO, |(_, c)| c.clone())),
         cardinality: min_card.map(|(v, _)| v),
         selected: None,
     };
     let table = &explanation.table;
     let limit = options.max_covers;
-    let (selected, count, truncated) = match options.parsimony {
-        Parsimony::TopLevel => {
-            (graph.covers(table, None).take(limit).collect(), Some(top_level), top_level > limit as u128)
+    let (selected, count, truncated) = match (options.parsimony, options.parsimony.objective()) {
+        (Parsimony::TopLevel, _) => {
+            let truncated = top_level.exceeds(limit);
+            (graph.covers(table, None).take(limit).collect(), Some(top_level), truncated)
         }
-        p if p.objective().is_some() => {
-            let o = p.objective().expect("checked");
-            let n = graph.optimum(o).map_or(0, |(_, c)| c);
-            (graph.covers(table, Some(o)).take(limit).collect(), Some(n), n > limit as u128)
+        (_, Some(o)) => {
+            let n = graph.optimum(o).map_or(Count::ZERO, |(_, c)| c);
+            let truncated = n.exceeds(limit);
+            (graph.covers(table, Some(o)).take(limit).collect(), Some(n), truncated)
         }
-        p => {
+        (p, None) => {
             let all: Vec<Vec<NodeId>> = graph.covers(table, None).take(limit).collect();
-            let truncated = top_level > limit as u128;
+            let truncated = top_level.exceeds(limit);
             let chosen =
                 if p == Parsimony::Irredundancy { irredundant(table, &all) } else { min_parameters(table, &all) };
-            let n = chosen.len() as u128;
+            let n = Count::from(chosen.len());
             (chosen, (!truncated).then_some(n), truncated)
         }
     };

@@ -513,10 +513,10 @@ pub fn empty(
         if head_ok && flow.is_continue() {
             for branch in &method.branches {
                 let mut any = false;
-                let children = branch.subtasks.templates();
+                let children = branch.subtasks.tasks();
                 flow = eval.satisfy(env, &branch.pre, base, &mut |env| {
                     any = true;
-                    all_empty(domain, state, env, &children, base, depth + 1, k)
+                    all_empty(domain, state, env, children, base, depth + 1, k)
                 });
                 if flow.is_break() || any {
                     break;
@@ -534,7 +534,7 @@ fn all_empty(
     domain: &Domain,
     state: &State,
     env: &mut Env,
-    tasks: &[&TaskTemplate],
+    tasks: &[TaskTemplate],
     base: usize,
     depth: usize,
     k: &mut dyn FnMut(&mut Env) -> Flow,

@@ -18,6 +18,17 @@ pub fn tree(domain: &Domain, causes: &Causes, obs: &Observations, table: &Table,
 }
 
 fn subtree(domain: &Domain, causes: &Causes, obs: &Observations, table: &Table, node: NodeId, task: Intention) -> Tree {
+    crate::stack::deep(|| subtree_at(domain, causes, obs, table, node, task))
+}
+
+fn subtree_at(
+    domain: &Domain,
+    causes: &Causes,
+    obs: &Observations,
+    table: &Table,
+    node: NodeId,
+    task: Intention,
+) -> Tree {
     let n = table.node(node);
     let Some(d) = n.derivations.first() else {
         return Tree::Action { task, at: n.start };
@@ -112,7 +123,7 @@ fn find_empty(domain: &Domain, state: &State, task: &Intention, at: u32, depth: 
             continue;
         }
         for (b, branch) in method.branches.iter().enumerate() {
-            let templates = branch.subtasks.templates();
+            let templates = branch.subtasks.tasks();
             let mut any = false;
             let mut result = None;
             let _ = eval.satisfy(&mut env, &branch.pre, base, &mut |env| {

@@ -12,7 +12,7 @@ use std::collections::HashSet;
 use miette::Diagnostic;
 use thiserror::Error;
 
-use crate::explain::{self, ExplainError, Observations, Parsimony};
+use crate::explain::{self, Count, ExplainError, Observations, Parsimony};
 use crate::ir::{Network, Symbol, TaskTemplate, Term, Value};
 use crate::logic::State;
 use crate::pipeline::CompiledDomain;
@@ -119,7 +119,7 @@ pub struct Chosen {
     /// Their covering trees.
     pub trees: Vec<Tree>,
     /// How many minimum-cardinality covers there were to choose from.
-    pub candidates: u128,
+    pub candidates: Count,
 }
 
 fn nodes(t: &Tree) -> usize {
@@ -156,7 +156,7 @@ pub fn choose_cover(d: &CompiledDomain, obs: &Observations) -> Result<Chosen, Im
             Tree::Action { task, .. } | Tree::Task { task, .. } => task.clone(),
         })
         .collect();
-    Ok(Chosen { intentions, trees, candidates: e.counts.min_cardinality.unwrap_or(0) })
+    Ok(Chosen { intentions, trees, candidates: e.counts.min_cardinality.unwrap_or(Count::ZERO) })
 }
 
 /// The demonstration's objects: every symbol with a `type` fact in its first state.
@@ -228,13 +228,17 @@ pub fn substitute(
         .collect()
 }
 
-/// The task network of ground intentions, in order.
-pub fn network(intentions: &[Intention]) -> Network {
-    let tasks = intentions.iter().map(|i| {
-        let args = i.args.iter().map(|a| Term::Const(a.clone().expect("substituted intentions are ground"))).collect();
-        Network::Task(TaskTemplate { task: i.task, args, span: Span::new(0, 0) })
-    });
-    Network::Ordered(tasks.collect())
+/// The task network of intentions, in order; every argument must be known.
+pub fn network(d: &CompiledDomain, intentions: &[Intention]) -> Result<Network, ImitationError> {
+    let tasks = intentions
+        .iter()
+        .map(|i| {
+            let args = i.args.iter().map(|a| a.clone().map(Term::Const)).collect::<Option<_>>();
+            let args = args.ok_or_else(|| ImitationError::UnknownArgument { intention: intention_text(d, i) })?;
+            Ok(TaskTemplate { task: i.task, args, span: Span::new(0, 0) })
+        })
+        .collect::<Result<_, ImitationError>>()?;
+    Ok(Network::sequence(tasks))
 }
 
 /// Explains `obs`, matches `demo` to `scene`, and plans the chosen cover's intentions in `scene`.
@@ -260,7 +264,7 @@ pub fn imitate(
     let intentions = substitute(d, &chosen.intentions, &objects, demo, &matching)?;
     let init = State::from_facts(&d.domain, &scene.facts());
     let options = planner::Options { plans: 1, ..*options };
-    let outcome = planner::plan(&d.domain, init, &network(&intentions), &options)?;
+    let outcome = planner::plan(&d.domain, init, &network(d, &intentions)?, &options)?;
     Ok(Imitation { matching, chosen, intentions, outcome })
 }
 

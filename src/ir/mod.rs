@@ -4,6 +4,7 @@
 //! with compiled preconditions and subtask templates; per primitive, its operator. Spans stay
 //! on items for diagnostics only; nothing here refers to the AST.
 
+mod network;
 mod symbol;
 mod value;
 
@@ -11,6 +12,7 @@ use std::sync::Arc;
 
 use rustc_hash::FxHashMap;
 
+pub use network::{Cycle, Network, Shape};
 pub use symbol::Symbol;
 pub use value::{JsonValueError, Value};
 
@@ -139,108 +141,6 @@ pub struct TaskTemplate {
     pub args: Box<[Term]>,
     /// Where it was written.
     pub span: Span,
-}
-
-/// A compiled task network.
-#[derive(Clone, Debug)]
-pub enum Network {
-    /// One task.
-    Task(TaskTemplate),
-    /// Left to right.
-    Ordered(Box<[Network]>),
-    /// Any order of the members, each member's subtree kept contiguous.
-    Unordered(Box<[Network]>),
-}
-
-impl Network {
-    /// Every task template, in declaration order.
-    pub fn templates(&self) -> Vec<&TaskTemplate> {
-        let mut out = Vec::new();
-        self.collect(&mut out);
-        out
-    }
-
-    fn collect<'a>(&'a self, out: &mut Vec<&'a TaskTemplate>) {
-        match self {
-            Network::Task(t) => out.push(t),
-            Network::Ordered(items) | Network::Unordered(items) => items.iter().for_each(|n| n.collect(out)),
-        }
-    }
-
-    /// Every total order of the network's tasks that respects it, up to `limit` orders.
-    /// Returns the orders and whether the limit cut any off.
-    pub fn linearizations(&self, limit: usize) -> (Vec<Vec<&TaskTemplate>>, bool) {
-        let mut cut = false;
-        let orders = self.linearize(limit, &mut cut);
-        (orders, cut)
-    }
-
-    fn linearize(&self, limit: usize, cut: &mut bool) -> Vec<Vec<&TaskTemplate>> {
-        match self {
-            Network::Task(t) => vec![vec![t]],
-            Network::Ordered(items) => {
-                let mut acc: Vec<Vec<&TaskTemplate>> = vec![Vec::new()];
-                for item in items.iter() {
-                    let parts = item.linearize(limit, cut);
-                    let mut next = Vec::new();
-                    'outer: for prefix in &acc {
-                        for part in &parts {
-                            if next.len() == limit {
-                                *cut = true;
-                                break 'outer;
-                            }
-                            next.push(prefix.iter().chain(part).copied().collect());
-                        }
-                    }
-                    acc = next;
-                }
-                acc
-            }
-            Network::Unordered(items) => {
-                let members: Vec<Vec<Vec<&TaskTemplate>>> = items.iter().map(|i| i.linearize(limit, cut)).collect();
-                let mut out = Vec::new();
-                let mut perm: Vec<usize> = (0..members.len()).collect();
-                permutations(&mut perm, 0, &mut |order| {
-                    let mut acc: Vec<Vec<&TaskTemplate>> = vec![Vec::new()];
-                    for &m in order {
-                        let mut next = Vec::new();
-                        for prefix in &acc {
-                            for part in &members[m] {
-                                next.push(prefix.iter().chain(part).copied().collect());
-                            }
-                        }
-                        acc = next;
-                    }
-                    for seq in acc {
-                        if out.len() == limit {
-                            *cut = true;
-                            return false;
-                        }
-                        out.push(seq);
-                    }
-                    true
-                });
-                out
-            }
-        }
-    }
-}
-
-/// Calls `f` with each permutation of `items[k..]` in lexicographic order of positions;
-/// stops when `f` returns false.
-fn permutations(items: &mut Vec<usize>, k: usize, f: &mut dyn FnMut(&[usize]) -> bool) -> bool {
-    if k == items.len() {
-        return f(items);
-    }
-    for i in k..items.len() {
-        items[k..=i].rotate_right(1);
-        let go_on = permutations(items, k + 1, f);
-        items[k..=i].rotate_left(1);
-        if !go_on {
-            return false;
-        }
-    }
-    true
 }
 
 /// What kind of task a task is.

@@ -342,6 +342,19 @@ impl<'a> Evaluator<'a> {
         depth: usize,
         k: &mut dyn FnMut(&mut Env) -> Flow,
     ) -> Flow {
+        // Each level of axiom recursion nests the continuations of the one above.
+        crate::stack::deep(|| self.axiom_at(env, ax, args, call, depth, k))
+    }
+
+    fn axiom_at(
+        &self,
+        env: &mut Env,
+        ax: &Axiom,
+        args: &[Resolved],
+        call: &Atom,
+        depth: usize,
+        k: &mut dyn FnMut(&mut Env) -> Flow,
+    ) -> Flow {
         if depth > MAX_AXIOM_DEPTH {
             let pred = self.domain.predicates[ax.pred.index()].name.to_string();
             return Stop::fail(EvalError::AxiomDepth { pred, limit: MAX_AXIOM_DEPTH, span: call.span, axiom: ax.span });

@@ -5,7 +5,7 @@ use serde_json::Value as Json;
 
 use super::trees::{intention_json, intention_text, tree_dot, tree_json, tree_text};
 use crate::causes::Causes;
-use crate::explain::{Explanation, NodeId, Observations, Status, Tree, tree};
+use crate::explain::{Count, Explanation, NodeId, Observations, Status, Tree, tree};
 use crate::ir::Domain;
 
 /// What rendering an explanation needs.
@@ -28,8 +28,8 @@ fn status_text(s: Status) -> &'static str {
     }
 }
 
-fn count(c: Option<u128>) -> String {
-    c.map_or_else(|| "unknown".to_string(), |c| c.to_string())
+fn count(c: &Option<Count>) -> String {
+    c.as_ref().map_or_else(|| "unknown".to_string(), |c| c.to_string())
 }
 
 impl View<'_> {
@@ -44,11 +44,11 @@ impl View<'_> {
             "{} observations: {}\ntop-level covers: {}; minimum cardinality: {} ({} of them)\n{}: {} selected, {} shown\n",
             e.observations,
             status_text(e.status),
-            count(e.counts.top_level),
+            count(&e.counts.top_level),
             e.counts.cardinality.map_or_else(|| "unknown".to_string(), |c| c.to_string()),
-            count(e.counts.min_cardinality),
+            count(&e.counts.min_cardinality),
             serde_json::to_value(e.parsimony).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default(),
-            count(e.counts.selected),
+            count(&e.counts.selected),
             e.covers.len()
         );
         for (i, cover) in e.covers.iter().enumerate() {
@@ -70,10 +70,10 @@ impl View<'_> {
             observations: e.observations,
             parsimony: e.parsimony,
             counts: CountsJson {
-                top_level: e.counts.top_level,
-                min_cardinality: e.counts.min_cardinality,
+                top_level: e.counts.top_level.clone(),
+                min_cardinality: e.counts.min_cardinality.clone(),
                 cardinality: e.counts.cardinality,
-                selected: e.counts.selected,
+                selected: e.counts.selected.clone(),
             },
             covers: e
                 .covers
@@ -130,10 +130,10 @@ pub struct ExplanationJson {
 
 #[derive(Serialize)]
 struct CountsJson {
-    top_level: Option<u128>,
-    min_cardinality: Option<u128>,
+    top_level: Option<Count>,
+    min_cardinality: Option<Count>,
     cardinality: Option<i64>,
-    selected: Option<u128>,
+    selected: Option<Count>,
 }
 
 #[derive(Serialize)]

@@ -1,6 +1,6 @@
 //! IR back to s-expression text, with variable names, for dumps and messages.
 
-use crate::ir::{Cond, Domain, Network, TaskTemplate, Term, Value, Vars};
+use crate::ir::{Cond, Domain, Network, Shape, TaskTemplate, Term, Value, Vars};
 
 /// Prints IR items of one clause (its variables give the names).
 pub struct Printer<'a> {
@@ -53,16 +53,27 @@ impl Printer<'_> {
         self.form(&self.domain.tasks[t.task.index()].name.to_string(), &t.args)
     }
 
-    /// A task network.
+    /// A task network as SHOP2 writes it, `(A (:unordered B C) D)`; an order that nested
+    /// lists cannot express as `(:partial (TASK …) (:ordering (< I J) …))` with task indices.
     pub fn network(&self, n: &Network) -> String {
-        match n {
-            Network::Task(t) => self.task(t),
-            Network::Ordered(items) => {
-                format!("({})", items.iter().map(|i| self.network(i)).collect::<Vec<_>>().join(" "))
+        match n.shape() {
+            Some(Shape::Task(i)) => format!("({})", self.task(&n.tasks()[i])),
+            Some(shape) => self.shape(n, &shape),
+            None if n.tasks().is_empty() => "()".to_string(),
+            None => {
+                let tasks: Vec<String> = n.tasks().iter().map(|t| self.task(t)).collect();
+                let order: Vec<String> = n.edges().iter().map(|(a, b)| format!("(< {a} {b})")).collect();
+                format!("(:partial ({}) (:ordering {}))", tasks.join(" "), order.join(" "))
             }
-            Network::Unordered(items) => {
-                format!("(:unordered {})", items.iter().map(|i| self.network(i)).collect::<Vec<_>>().join(" "))
-            }
+        }
+    }
+
+    fn shape(&self, n: &Network, shape: &Shape) -> String {
+        let list = |items: &[Shape]| items.iter().map(|s| self.shape(n, s)).collect::<Vec<_>>().join(" ");
+        match shape {
+            Shape::Task(i) => self.task(&n.tasks()[*i]),
+            Shape::Ordered(items) => format!("({})", list(items)),
+            Shape::Unordered(items) => format!("(:unordered {})", list(items)),
         }
     }
 }

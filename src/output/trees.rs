@@ -31,18 +31,22 @@ pub fn intention_json(domain: &Domain, i: &Intention) -> Json {
 /// A tree in the planner's format: `[name, arg…]` for an action,
 /// `{"task": [...], "branch": LABEL, "children": [...]}` for a compound task.
 pub fn tree_json(domain: &Domain, t: &Tree) -> Json {
-    match t {
+    crate::stack::deep(|| match t {
         Tree::Action { task, .. } => intention_json(domain, task),
         Tree::Task { task, branch, children, .. } => serde_json::json!({
             "task": intention_json(domain, task),
             "branch": branch,
             "children": children.iter().map(|c| tree_json(domain, c)).collect::<Vec<_>>(),
         }),
-    }
+    })
 }
 
 /// A tree as indented text, one node per line.
 pub fn tree_text(domain: &Domain, t: &Tree, depth: usize, out: &mut String) {
+    crate::stack::deep(|| tree_text_at(domain, t, depth, out))
+}
+
+fn tree_text_at(domain: &Domain, t: &Tree, depth: usize, out: &mut String) {
     let pad = "  ".repeat(depth);
     match t {
         Tree::Action { task, at } => out.push_str(&format!("{pad}{} @{at}\n", intention_text(domain, task))),
@@ -57,6 +61,10 @@ pub fn tree_text(domain: &Domain, t: &Tree, depth: usize, out: &mut String) {
 
 /// DOT statements for a tree inside a cluster; returns the root's node id.
 pub fn tree_dot(domain: &Domain, t: &Tree, next: &mut usize, out: &mut String) -> usize {
+    crate::stack::deep(|| tree_dot_at(domain, t, next, out))
+}
+
+fn tree_dot_at(domain: &Domain, t: &Tree, next: &mut usize, out: &mut String) -> usize {
     let id = *next;
     *next += 1;
     match t {

@@ -1,0 +1,101 @@
+//! The reductions of a compound task in a state: for each method, in declaration order, its
+//! first branch whose precondition holds (SHOP's if-then-else), once per satisfier.
+
+use std::ops::ControlFlow;
+
+use crate::ir::{Domain, GroundTask, MethodId, Network, TaskTemplate};
+use crate::logic::{Env, EvalError, Evaluator, State, Stop};
+
+/// One way to refine a task: a method's branch and its ground subtasks.
+pub struct Reduction<'d> {
+    /// The method.
+    pub method: MethodId,
+    /// Its branch.
+    pub branch: usize,
+    /// The subtasks, ground, in the order of the network's tasks.
+    pub children: Vec<GroundTask>,
+    /// Their ordering constraints.
+    pub network: &'d Network,
+}
+
+/// Every reduction of `task`, methods in declaration order, each method's satisfiers in the
+/// order the evaluator finds them; a reduction equal to an earlier one of the same method
+/// (another satisfier binding only variables the subtasks do not use) is left out.
+pub fn reductions<'d>(
+    domain: &'d Domain,
+    state: &State,
+    env: &mut Env,
+    task: &GroundTask,
+) -> Result<Vec<Reduction<'d>>, EvalError> {
+    let mut out = Vec::new();
+    for &m in domain.methods_of(task.task) {
+        of_method(domain, state, env, m, task, &mut out)?;
+    }
+    Ok(out)
+}
+
+fn of_method<'d>(
+    domain: &'d Domain,
+    state: &State,
+    env: &mut Env,
+    m: MethodId,
+    task: &GroundTask,
+    out: &mut Vec<Reduction<'d>>,
+) -> Result<(), EvalError> {
+    let method = &domain.methods[m.index()];
+    let eval = Evaluator::new(domain, state);
+    let mark = env.mark();
+    let base = env.push_frame(method.vars.len());
+    let mut result = Ok(());
+    let mut head_ok = true;
+    for (t, v) in method.head.iter().zip(task.args.iter()) {
+        match eval.unify_in_fresh_frame(env, t, base, v) {
+            Ok(true) => {}
+            Ok(false) => head_ok = false,
+            Err(e) => result = Err(e),
+        }
+    }
+    let first_of_method = out.len();
+    if head_ok && result.is_ok() {
+        for (b, branch) in method.branches.iter().enumerate() {
+            let mut any = false;
+            let flow = eval.satisfy(env, &branch.pre, base, &mut |env| {
+                any = true;
+                match ground_all(&eval, env, base, branch.subtasks.tasks()) {
+                    Ok(children) => {
+                        if !out[first_of_method..].iter().any(|r| r.children == children) {
+                            out.push(Reduction { method: m, branch: b, children, network: &branch.subtasks });
+                        }
+                        ControlFlow::Continue(())
+                    }
+                    Err(e) => Stop::fail(e),
+                }
+            });
+            if let ControlFlow::Break(Stop::Error(e)) = flow {
+                result = Err(*e);
+                break;
+            }
+            if any {
+                break;
+            }
+        }
+    }
+    env.undo(mark);
+    env.pop_frame(base);
+    result
+}
+
+/// The tasks with the current bindings.
+pub fn ground_all(
+    eval: &Evaluator<'_>,
+    env: &Env,
+    base: usize,
+    tasks: &[TaskTemplate],
+) -> Result<Vec<GroundTask>, EvalError> {
+    tasks.iter().map(|t| ground(eval, env, base, t)).collect()
+}
+
+/// One task with the current bindings.
+pub fn ground(eval: &Evaluator<'_>, env: &Env, base: usize, t: &TaskTemplate) -> Result<GroundTask, EvalError> {
+    Ok(GroundTask { task: t.task, args: t.args.iter().map(|a| eval.value(env, a, base)).collect::<Result<_, _>>()? })
+}
