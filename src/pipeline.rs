@@ -75,7 +75,7 @@ impl Loaded {
 /// let d = &loaded.domains[0];
 /// let obs = observations::read(&Source::new("obs.json", r#"{"actions": [["!g"], ["!m"]]}"#), &d.domain).unwrap();
 /// let e = explain(&d.domain, &d.causes, &obs, &Options { parsimony: Parsimony::TopLevel, ..Options::default() }).unwrap();
-/// assert_eq!(e.counts.top_level, Some(1)); // <p>: <!g !m> is mid-level, p causes it
+/// assert_eq!(e.counts.top_level, Some(htnc::explain::Count::ONE)); // <p>: <!g !m> is mid-level, p causes it
 /// ```
 pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
     let mut diagnostics: Vec<(usize, HtncError)> = Vec::new();
