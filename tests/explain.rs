@@ -188,3 +188,38 @@ fn irredundancy_drops_covers_that_contain_another() {
     let irr = common::explain(&d, &obs, Parsimony::Irredundancy);
     assert_eq!(common::cover_set(&d, &irr), set(&[&["(p) [0,3)"]]));
 }
+
+/// Two causes for every pair of `!a`: the number of top-level covers of n actions grows like
+/// 2^(n/2). Covers are tilings by pairs (two ways each) and single actions, no two singles
+/// side by side (that window has a cause).
+fn pairs_count(n: usize) -> num_bigint::BigUint {
+    use num_bigint::BigUint;
+    // a: tilings of a prefix ending in a pair (or empty), b: ending in a single action.
+    let (mut a, mut b): (Vec<BigUint>, Vec<BigUint>) = (vec![BigUint::from(1u8)], vec![BigUint::from(0u8)]);
+    for i in 1..=n {
+        let pair = if i >= 2 { (&a[i - 2] + &b[i - 2]) * 2u8 } else { BigUint::from(0u8) };
+        b.push(a[i - 1].clone());
+        a.push(pair);
+    }
+    &a[n] + &b[n]
+}
+
+#[test]
+fn cover_counts_stay_exact_beyond_128_bits() {
+    let d = common::compile("pairs.htn", "(defdomain pairs ((:operator (!a) () () ()) (:method (p) () ((!a) (!a))) (:method (q) () ((!a) (!a)))))");
+    for n in [1usize, 2, 3, 4, 7, 12, 300] {
+        let actions = vec![serde_json::json!(["!a"]); n];
+        let obs = common::observations(&d, &serde_json::json!({ "actions": actions }).to_string());
+        let options = htnc::explain::Options { parsimony: Parsimony::TopLevel, max_covers: 10, ..Default::default() };
+        let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
+        let want = pairs_count(n);
+        assert_eq!(e.counts.top_level.as_ref().map(|c| c.to_string()), Some(want.to_string()), "n = {n}");
+        if n == 300 {
+            assert!(want.bits() > 140, "the test needs a count past 128 bits");
+            assert_eq!(e.status, htnc::explain::Status::CoverLimit);
+            let view = htnc::output::explanation::View { domain: &d.domain, causes: &d.causes, obs: &obs, explanation: &e };
+            let json = serde_json::to_string(&view.json()).expect("JSON");
+            assert!(json.contains(&format!("\"top_level\":{want}")), "an integer in JSON");
+        }
+    }
+}
