@@ -206,7 +206,10 @@ fn pairs_count(n: usize) -> num_bigint::BigUint {
 
 #[test]
 fn cover_counts_stay_exact_beyond_128_bits() {
-    let d = common::compile("pairs.htn", "(defdomain pairs ((:operator (!a) () () ()) (:method (p) () ((!a) (!a))) (:method (q) () ((!a) (!a)))))");
+    let d = common::compile(
+        "pairs.htn",
+        "(defdomain pairs ((:operator (!a) () () ()) (:method (p) () ((!a) (!a))) (:method (q) () ((!a) (!a)))))",
+    );
     for n in [1usize, 2, 3, 4, 7, 12, 300] {
         let actions = vec![serde_json::json!(["!a"]); n];
         let obs = common::observations(&d, &serde_json::json!({ "actions": actions }).to_string());
@@ -217,7 +220,8 @@ fn cover_counts_stay_exact_beyond_128_bits() {
         if n == 300 {
             assert!(want.bits() > 140, "the test needs a count past 128 bits");
             assert_eq!(e.status, htnc::explain::Status::CoverLimit);
-            let view = htnc::output::explanation::View { domain: &d.domain, causes: &d.causes, obs: &obs, explanation: &e };
+            let view =
+                htnc::output::explanation::View { domain: &d.domain, causes: &d.causes, obs: &obs, explanation: &e };
             let json = serde_json::to_string(&view.json()).expect("JSON");
             assert!(json.contains(&format!("\"top_level\":{want}")), "an integer in JSON");
         }

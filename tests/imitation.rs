@@ -411,3 +411,20 @@ fn the_bundled_demonstration_is_imitated_and_learned() {
         "c1",
     );
 }
+
+#[test]
+fn every_minimum_cardinality_cover_is_compared() {
+    // Each pair of `!a` is `p`, `q` or `r` (whose tree is one node deeper): 3^9 = 19,683
+    // minimum-cardinality covers, and the deepest one, all `r`, is enumerated last.
+    let d = common::compile(
+        "pairs.htn",
+        "(defdomain pairs ((:operator (!a) () () ()) (:method (p) () ((!a) (!a))) (:method (q) () ((!a) (!a)))
+           (:method (s) () ((!a) (!a))) (:method (r) () ((s)))))",
+    );
+    let actions = vec![serde_json::json!(["!a"]); 18];
+    let obs = common::observations(&d, &serde_json::json!({ "actions": actions }).to_string());
+    let chosen = imitation::choose_cover(&d, &obs, None).expect("a cover");
+    assert_eq!(chosen.candidates, htnc::explain::Count::Small(19_683));
+    let r = d.domain.task(Symbol::intern("r")).expect("r");
+    assert!(chosen.intentions.iter().all(|i| i.task == r), "the deepest cover is chosen");
+}

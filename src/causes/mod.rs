@@ -19,6 +19,11 @@ pub use analysis::binds;
 /// orders (in lexicographic order of positions) are recognised, and a warning says so.
 pub const MAX_ORDERS: usize = 720;
 
+/// Nullable children of one order that may be left out, at most: every subset of them gets
+/// an entry (2^16 of them here); later nullable children are always kept, and a warning says
+/// so.
+pub const MAX_ELIDED: usize = 16;
+
 /// One way a parent can cause a child sequence.
 #[derive(Clone, Debug)]
 pub struct CauseEntry {
@@ -131,6 +136,24 @@ pub enum CausesError {
         #[label("in this branch")]
         branch: Span,
     },
+    /// More nullable subtasks in one branch than may be left out.
+    #[error("this branch has {count} subtasks that can be empty; EXPLAIN leaves out at most {limit} of them")]
+    #[diagnostic(
+        code(htnc::causes::too_many_nullable),
+        severity(Warning),
+        help(
+            "an explanation must show each subtask after the first {limit} empty-able ones with some action; group them under a task of their own"
+        )
+    )]
+    TooManyNullable {
+        /// How many of its subtasks can be empty.
+        count: usize,
+        /// The bound.
+        limit: usize,
+        /// The branch.
+        #[label("only partly indexed")]
+        span: Span,
+    },
     /// More orders of `:unordered` subtasks than are indexed.
     #[error("this branch has more than {limit} orders of its unordered subtasks")]
     #[diagnostic(
@@ -150,7 +173,7 @@ pub enum CausesError {
 impl CausesError {
     /// True for diagnostics that do not stop compilation.
     pub fn is_warning(&self) -> bool {
-        matches!(self, CausesError::TooManyOrders { .. })
+        matches!(self, CausesError::TooManyOrders { .. } | CausesError::TooManyNullable { .. })
     }
 }
 
@@ -192,11 +215,21 @@ pub fn compile(domain: &Domain) -> Compiled {
                 });
             }
             per_branch.push(info.params);
+            let nullable_children = branch.subtasks.tasks().iter().filter(|t| nullable[t.task.index()]).count();
+            if nullable_children > MAX_ELIDED {
+                diagnostics.push(CausesError::TooManyNullable {
+                    count: nullable_children,
+                    limit: MAX_ELIDED,
+                    span: branch.span,
+                });
+            }
             for order in orders {
-                let nullable_at: Vec<usize> = (0..order.len()).filter(|&i| nullable[order[i].task.index()]).collect();
+                let mut nullable_at: Vec<usize> =
+                    (0..order.len()).filter(|&i| nullable[order[i].task.index()]).collect();
+                nullable_at.truncate(MAX_ELIDED);
                 // Every subset of the nullable children may be empty; eliding all of them at
                 // once leaves nothing to observe (that case makes the parent nullable instead).
-                for mask in 0u64..(1u64 << nullable_at.len().min(16)) {
+                for mask in 0u64..(1u64 << nullable_at.len()) {
                     let elide =
                         |i: usize| nullable_at.iter().position(|&p| p == i).is_some_and(|bit| mask & (1 << bit) != 0);
                     let mut children = Vec::new();

@@ -25,7 +25,7 @@ pub struct Imitate {
     /// The demonstration's initial scene (default: reconstructed from the SMILE file).
     #[arg(long)]
     demo_scene: Option<PathBuf>,
-    /// Stop planning after this many seconds.
+    /// Stop each stage (explaining, choosing a cover, planning) after this many seconds.
     #[arg(long, value_name = "S", value_parser = common::seconds)]
     timeout: Option<Duration>,
     /// Output format.

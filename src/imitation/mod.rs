@@ -4,6 +4,7 @@
 
 pub mod demo;
 pub mod generate;
+mod learn;
 pub mod matching;
 pub mod scene;
 
@@ -19,11 +20,9 @@ use crate::pipeline::CompiledDomain;
 use crate::planner::{self, Outcome, PlanError};
 use crate::source::Span;
 use crate::tree::{Intention, Tree};
+pub use learn::{learn, skill_method};
 pub use matching::{Matching, match_scenes};
 pub use scene::Scene;
-
-/// How many minimum-cardinality covers are compared when choosing one.
-pub const MAX_CANDIDATES: usize = 10_000;
 
 /// Why imitation or learning cannot go on.
 #[derive(Clone, Debug, Error, Diagnostic, PartialEq)]
@@ -123,25 +122,40 @@ pub struct Chosen {
 }
 
 fn nodes(t: &Tree) -> usize {
-    match t {
+    crate::stack::deep(|| match t {
         Tree::Action { .. } => 1,
         Tree::Task { children, .. } => 1 + children.iter().map(nodes).sum::<usize>(),
-    }
+    })
 }
 
 /// Explains the demonstration and chooses one minimum-cardinality cover: the one whose covering
 /// trees have the most nodes (the deepest, most abstract explanation), the first in EXPLAIN's
-/// enumeration order among equals (so the choice is the same on every run).
-pub fn choose_cover(d: &CompiledDomain, obs: &Observations) -> Result<Chosen, ImitationError> {
-    let options =
-        explain::Options { parsimony: Parsimony::MinCardinality, max_covers: 1, ..explain::Options::default() };
+/// enumeration order among equals (so the choice is the same on every run). Every
+/// minimum-cardinality cover is compared; past `timeout`, the choice stops with `Incomplete`.
+pub fn choose_cover(
+    d: &CompiledDomain,
+    obs: &Observations,
+    timeout: Option<std::time::Duration>,
+) -> Result<Chosen, ImitationError> {
+    let deadline = crate::deadline::Deadline::after(std::time::Instant::now(), timeout);
+    let options = explain::Options {
+        parsimony: Parsimony::MinCardinality,
+        max_covers: 1,
+        timeout,
+        ..explain::Options::default()
+    };
     let e = explain::explain(&d.domain, &d.causes, obs, &options)?;
     if e.status == explain::Status::TimedOut {
         return Err(ImitationError::Incomplete("timed out".to_string()));
     }
     let mut best: Option<(usize, Vec<Tree>)> = None;
     let iter = e.iter(Parsimony::MinCardinality.objective()).ok_or(ImitationError::NoCover)?;
-    for cover in iter.take(MAX_CANDIDATES) {
+    for (compared, cover) in iter.enumerate() {
+        if compared % 64 == 63 && deadline.passed() {
+            let total = e.counts.min_cardinality.clone().unwrap_or(Count::ZERO);
+            let why = format!("timed out after comparing {} of {total} minimum-cardinality covers", compared + 1);
+            return Err(ImitationError::Incomplete(why));
+        }
         let trees: Vec<Tree> =
             cover.iter().map(|&n| explain::tree::tree(&d.domain, &d.causes, obs, &e.table, n)).collect();
         let size = trees.iter().map(nodes).sum();
@@ -187,7 +201,7 @@ pub struct Imitation {
     pub outcome: Outcome,
 }
 
-fn intention_text(d: &CompiledDomain, i: &Intention) -> String {
+pub(crate) fn intention_text(d: &CompiledDomain, i: &Intention) -> String {
     crate::output::trees::intention_text(&d.domain, i)
 }
 
@@ -249,7 +263,7 @@ pub fn imitate(
     scene: &Scene,
     options: &planner::Options,
 ) -> Result<Imitation, ImitationError> {
-    let chosen = choose_cover(d, obs)?;
+    let chosen = choose_cover(d, obs, options.timeout)?;
     let objects = demo_objects(d, obs);
     let manipulated: HashSet<String> = chosen
         .intentions
@@ -266,90 +280,4 @@ pub fn imitate(
     let options = planner::Options { plans: 1, ..*options };
     let outcome = planner::plan(&d.domain, init, &network(d, &intentions)?, &options)?;
     Ok(Imitation { matching, chosen, intentions, outcome })
-}
-
-/// A variable name for an object id: `?` and the id with anything but letters, digits, `-`
-/// and `_` replaced by `-`.
-fn variable(id: &str) -> String {
-    let clean: String = id.chars().map(|c| if c.is_alphanumeric() || c == '-' || c == '_' { c } else { '-' }).collect();
-    format!("?{clean}")
-}
-
-/// The learned method's text: `(:method (SKILL PARAM…) learned () (INTENTION…))`, where each
-/// demo object becomes a parameter named after it and every other non-symbol value (numbers,
-/// poses) a parameter `?vK` of its own, so the skill is not tied to one pose or arm.
-pub fn skill_method(
-    d: &CompiledDomain,
-    name: &str,
-    intentions: &[Intention],
-    objects: &HashSet<Symbol>,
-) -> Result<String, ImitationError> {
-    let mut params: Vec<String> = Vec::new();
-    let mut values = 0;
-    let mut subtasks = Vec::new();
-    for i in intentions {
-        let mut words = vec![d.domain.tasks[i.task.index()].name.to_string()];
-        for a in i.args.iter() {
-            let word = match a {
-                Some(Value::Sym(s)) if objects.contains(s) => {
-                    let v = variable(s.as_str());
-                    if !params.contains(&v) {
-                        params.push(v.clone());
-                    }
-                    v
-                }
-                Some(Value::Sym(s)) => s.to_string(),
-                Some(_) => {
-                    values += 1;
-                    let v = format!("?v{values}");
-                    params.push(v.clone());
-                    v
-                }
-                None => return Err(ImitationError::UnknownArgument { intention: intention_text(d, i) }),
-            };
-            words.push(word);
-        }
-        subtasks.push(format!("({})", words.join(" ")));
-    }
-    let head = std::iter::once(name.to_string()).chain(params).collect::<Vec<_>>().join(" ");
-    Ok(format!(
-        "   ;; Learned from a demonstration by `htnc learn`.\n   (:method ({head})\n            learned\n            ()\n            ({}))",
-        subtasks.join("\n             ")
-    ))
-}
-
-/// The domain's text with the skill `name` learned from `obs` added as its last method.
-pub fn learn(d: &CompiledDomain, text: &str, obs: &Observations, name: &str) -> Result<String, ImitationError> {
-    let skill = crate::syntax::canonical(name);
-    if d.domain.task(Symbol::intern(&skill)).is_some() || d.domain.task(Symbol::intern(&format!("!{skill}"))).is_some()
-    {
-        return Err(ImitationError::SkillName(skill));
-    }
-    if skill.is_empty()
-        || skill.starts_with(['!', '?', ':'])
-        || skill.chars().any(|c| c.is_whitespace() || "()\";".contains(c))
-    {
-        return Err(ImitationError::SkillSyntax(skill));
-    }
-    let chosen = choose_cover(d, obs)?;
-    let method = skill_method(d, &skill, &chosen.intentions, &demo_objects(d, obs))?;
-    let close = items_close(text, d.domain.name).ok_or_else(|| {
-        ImitationError::Demo(format!("cannot find the item list of domain `{}` in its file", d.domain.name))
-    })?;
-    Ok(format!("{}\n{method}{}", &text[..close], &text[close..]))
-}
-
-/// The byte offset of the `)` closing the item list of `(defdomain NAME (ITEM…))`.
-fn items_close(text: &str, name: Symbol) -> Option<usize> {
-    let (forms, _) = crate::syntax::parse_sexps(&crate::Source::new("domain", text));
-    forms.iter().find_map(|f| {
-        let items = f.as_list()?;
-        let head = items.first()?.as_symbol()?;
-        let named = items.get(1)?.as_symbol()?;
-        if crate::syntax::canonical(head) != "defdomain" || crate::syntax::canonical(named) != name.as_str() {
-            return None;
-        }
-        let list = items.get(2).filter(|l| l.as_list().is_some())?;
-        Some(list.span.end as usize - 1)
-    })
 }
