@@ -163,7 +163,7 @@ impl Hooks {
 
     /// Refuses a name that is taken.
     fn fresh(&self, name: &str) -> Result<(), DuplicateHook> {
-        let sym = Symbol::intern(&crate::syntax::canonical(name));
+        let sym = Symbol::intern(&crate::source::canonical(name));
         match self.by_name.contains_key(&sym) {
             true => Err(DuplicateHook(sym.as_str().to_string())),
             false => Ok(()),
@@ -171,7 +171,7 @@ impl Hooks {
     }
 
     fn put(&mut self, name: &str, arity: Arity, kind: HookKind, doc: &'static str, f: Arc<HookFn>) -> &mut Self {
-        let name = Symbol::intern(&crate::syntax::canonical(name));
+        let name = Symbol::intern(&crate::source::canonical(name));
         self.by_name.insert(name, Arc::new(Hook { name, arity, kind, doc, f }));
         self
     }

@@ -2,6 +2,13 @@
 
 use std::sync::Arc;
 
+/// The canonical form of a symbol: SHOP reads symbols case-insensitively, so htnc folds them
+/// to lower case (Unicode lower-casing) where text enters (files, JSON, registered hook names),
+/// and nothing later compares case.
+pub fn canonical(text: &str) -> String {
+    text.to_lowercase()
+}
+
 /// A named source text (a `.htn` file, a problem file, an observation file).
 #[derive(Clone, Debug)]
 pub struct Source {

@@ -6,7 +6,7 @@ use miette::Diagnostic;
 use thiserror::Error;
 
 use crate::ir::{Domain, Fact, Symbol, Value};
-use crate::syntax::canonical;
+use crate::source::canonical;
 use crate::tree::Intention;
 
 /// One session of a corpus.
@@ -20,10 +20,36 @@ pub struct Session {
     pub actions: Vec<(Symbol, Box<[Value]>)>,
     /// `init`: the session's own facts.
     pub init: Vec<Fact>,
+    /// `tree`, the true decomposition, when given.
+    pub tree: Option<TrueTree>,
     /// `interleaved`, when given.
     pub interleaved: Option<bool>,
     /// `sequential`, when given.
     pub sequential: Option<bool>,
+}
+
+/// A node of a session's true tree, as the corpus writes it: `[NAME, ARG…]` for an action,
+/// `{"task": [NAME, ARG…], "children": […]}` for a compound task.
+#[derive(Clone, Debug)]
+pub enum TrueTree {
+    /// An action.
+    Action((Symbol, Box<[Value]>)),
+    /// A compound task and its children, in execution order.
+    Task((Symbol, Box<[Value]>), Vec<TrueTree>),
+}
+
+impl TrueTree {
+    fn from_json(json: &serde_json::Value) -> Result<TrueTree, String> {
+        crate::stack::deep(|| {
+            if json.is_array() {
+                return task(json, "tree").map(TrueTree::Action);
+            }
+            let head = task(json.get("task").ok_or("a tree node needs `task`")?, "tree")?;
+            let children = json.get("children").and_then(|c| c.as_array()).ok_or("a tree node needs `children`")?;
+            let children = children.iter().map(TrueTree::from_json).collect::<Result<_, _>>()?;
+            Ok(TrueTree::Task(head, children))
+        })
+    }
 }
 
 impl Session {
@@ -36,7 +62,7 @@ impl Session {
 
     /// The goal as `(name arg …)`.
     pub fn goal_text(&self) -> String {
-        crate::output::sexpr::ground(self.goal.0, &self.goal.1)
+        crate::ir::print::ground(self.goal.0, &self.goal.1)
     }
 }
 
@@ -127,11 +153,13 @@ pub fn read_corpus(path: &std::path::Path, limit: Option<usize>) -> Result<Vec<S
             None => Vec::new(),
         };
         let flag = |k: &str| json.get(k).and_then(|v| v.as_bool());
+        let tree = json.get("tree").map(TrueTree::from_json).transpose().map_err(err)?;
         sessions.push(Session {
             id,
             goal,
             actions,
             init,
+            tree,
             interleaved: flag("interleaved"),
             sequential: flag("sequential"),
         });

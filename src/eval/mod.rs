@@ -3,18 +3,19 @@
 
 mod corpus;
 mod report;
+mod truth;
 
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-pub use corpus::{CorpusError, Session, read_corpus, read_facts};
+pub use corpus::{CorpusError, Session, TrueTree, read_corpus, read_facts};
 pub use report::{Histogram, Report, TimeStats, peak_memory};
+pub use truth::Missed;
 
 use crate::causes::Causes;
 use crate::explain::{self, Count, Options, Parsimony};
 use crate::ir::{Domain, Fact};
-use crate::tree::Intention;
 
 /// How one session ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
@@ -32,11 +33,14 @@ pub enum Status {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Miss {
-    /// Actions of sibling subtasks interleave (the covering model needs contiguous spans).
+    /// A node of the true tree has actions that are not contiguous: sibling subtasks
+    /// interleave (the covering model needs contiguous spans).
     Interleaved,
-    /// A method's precondition held only in an earlier state than the one before its first
-    /// action (the session is not `sequential`).
-    NotSequential,
+    /// A node of the true tree, with contiguous actions, has no cause in the state before its
+    /// first action (its method's precondition held only earlier, or a branch before it holds).
+    NoCause,
+    /// The goal is a top-level cover only with some arguments EXPLAIN left unknown.
+    UnknownArguments,
     /// An action is not applicable in the replayed state.
     NotApplicable,
     /// The goal is not a task of the domain, or has the wrong arity.
@@ -46,8 +50,8 @@ pub enum Miss {
     /// The goal covers the actions, but a cover of which it is part has a cause: it is
     /// mid-level.
     MidLevel,
-    /// No covering tree of the goal has these actions as its leaves (a gap in the domain or
-    /// the compilation, for a `sequential` session).
+    /// No covering tree of the goal has these actions as its leaves (the session gives no
+    /// true tree to say which part has no cause).
     NoCover,
     /// Evaluating a condition failed.
     EvalFailed,
@@ -66,15 +70,21 @@ pub struct Outcome {
     pub top_level: Option<Count>,
     /// Exact number of minimum-cardinality covers (complete sessions).
     pub min_cardinality: Option<Count>,
-    /// The ground-truth goal is a top-level cover.
+    /// The ground-truth goal, with every argument, is a top-level cover.
     pub truth_in_top_level: bool,
-    /// The ground-truth goal is a minimum-cardinality cover.
+    /// The ground-truth goal, with every argument, is a minimum-cardinality cover.
     pub truth_in_min_cardinality: bool,
+    /// The ground-truth goal is a top-level cover where EXPLAIN determined its arguments
+    /// (the others left unknown).
+    pub truth_in_top_level_up_to_unknown: bool,
     /// Wall time of this session.
     pub seconds: f64,
     /// Why the truth is not a top-level cover.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub miss: Option<Miss>,
+    /// The node of the true tree the explanation lacks, deepest first.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub missed: Option<Missed>,
     /// The corpus' `sequential` flag, when given.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sequential: Option<bool>,
@@ -128,8 +138,10 @@ pub fn score(domain: &Domain, causes: &Causes, common: &[Fact], s: &Session, tim
         min_cardinality: None,
         truth_in_top_level: false,
         truth_in_min_cardinality: false,
+        truth_in_top_level_up_to_unknown: false,
         seconds: 0.0,
         miss: None,
+        missed: None,
         sequential: s.sequential,
         error: None,
     };
@@ -170,26 +182,21 @@ pub fn score(domain: &Domain, causes: &Causes, common: &[Fact], s: &Session, tim
     out.status = Status::Complete;
     out.top_level = e.counts.top_level;
     out.min_cardinality = e.counts.min_cardinality;
-    let n = obs.len() as u32;
-    let roots: Vec<_> = e
-        .table
-        .starting_at(0)
-        .filter(|&r| e.table.node(r).end == n && agrees(&e.table.node(r).intention, &goal))
-        .collect();
-    out.truth_in_top_level = roots.iter().any(|&r| graph.contains(&[r]));
-    out.truth_in_min_cardinality = out.truth_in_top_level && e.counts.cardinality == Some(1);
-    if !out.truth_in_top_level {
-        out.miss = Some(match (s.interleaved, s.sequential) {
-            (Some(true), _) => Miss::Interleaved,
-            (_, Some(false)) => Miss::NotSequential,
-            _ if roots.is_empty() => Miss::NoCover,
-            _ => Miss::MidLevel,
+    let found = truth::find(&e.table, graph, &goal, obs.len() as u32);
+    out.truth_in_top_level = found.exact;
+    out.truth_in_top_level_up_to_unknown = found.up_to_unknown;
+    out.truth_in_min_cardinality = found.exact && e.counts.cardinality == Some(1);
+    if !found.exact {
+        // Which part of the true tree has no cause, read from the explanation's table.
+        let missed = s.tree.as_ref().and_then(|t| truth::missed(domain, &e.table, t, &s.actions));
+        out.miss = Some(match &missed {
+            Some(m) if m.interleaved => Miss::Interleaved,
+            Some(_) => Miss::NoCause,
+            None if found.up_to_unknown => Miss::UnknownArguments,
+            None if s.tree.is_none() && !truth::covers(&e.table, &goal, obs.len() as u32) => Miss::NoCover,
+            None => Miss::MidLevel,
         });
+        out.missed = missed;
     }
     finish(out)
-}
-
-/// Whether an inferred intention is the goal (an argument EXPLAIN left unknown agrees).
-fn agrees(found: &Intention, goal: &Intention) -> bool {
-    found.task == goal.task && found.args.iter().zip(goal.args.iter()).all(|(f, g)| f.is_none() || f == g)
 }

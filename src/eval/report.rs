@@ -30,6 +30,8 @@ pub struct Subset {
     pub truth_in_top_level: Rate,
     /// Truth among the minimum-cardinality covers.
     pub truth_in_min_cardinality: Rate,
+    /// Truth among the top-level covers where its arguments are known.
+    pub truth_in_top_level_up_to_unknown: Rate,
 }
 
 /// A histogram over powers of two: bin k holds the values in [2^k, 2^(k+1)).
@@ -86,6 +88,8 @@ pub struct Report {
     pub truth_in_top_level: Rate,
     /// Truth among the minimum-cardinality covers, over all sessions.
     pub truth_in_min_cardinality: Rate,
+    /// Truth among the top-level covers with the arguments EXPLAIN left unknown agreeing.
+    pub truth_in_top_level_up_to_unknown: Rate,
     /// Sessions with exactly one minimum-cardinality cover.
     pub exactly_one_min_cardinality: Rate,
     /// The `sequential` sessions.
@@ -115,13 +119,19 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
 }
 
 fn subset<'a>(outcomes: impl Iterator<Item = &'a Outcome>) -> Subset {
-    let (mut n, mut tl, mut mc) = (0, 0, 0);
+    let (mut n, mut tl, mut mc, mut loose) = (0, 0, 0, 0);
     for o in outcomes {
         n += 1;
         tl += usize::from(o.truth_in_top_level);
         mc += usize::from(o.truth_in_min_cardinality);
+        loose += usize::from(o.truth_in_top_level_up_to_unknown);
     }
-    Subset { sessions: n, truth_in_top_level: Rate::of(tl, n), truth_in_min_cardinality: Rate::of(mc, n) }
+    Subset {
+        sessions: n,
+        truth_in_top_level: Rate::of(tl, n),
+        truth_in_min_cardinality: Rate::of(mc, n),
+        truth_in_top_level_up_to_unknown: Rate::of(loose, n),
+    }
 }
 
 impl Report {
@@ -145,6 +155,7 @@ impl Report {
             errors: count(&|o| o.status == Status::Error),
             truth_in_top_level: Rate::of(count(&|o| o.truth_in_top_level), n),
             truth_in_min_cardinality: Rate::of(count(&|o| o.truth_in_min_cardinality), n),
+            truth_in_top_level_up_to_unknown: Rate::of(count(&|o| o.truth_in_top_level_up_to_unknown), n),
             exactly_one_min_cardinality: Rate::of(count(&|o| o.min_cardinality == Some(Count::ONE)), n),
             sequential: subset(outcomes.iter().filter(|o| o.sequential == Some(true))),
             other: subset(outcomes.iter().filter(|o| o.sequential != Some(true))),
@@ -169,6 +180,7 @@ impl Report {
             "sessions: {}  completed: {}  timed out: {}  errors: {}\n\
              truth among top-level covers: {}\n\
              truth among minimum-cardinality covers: {}\n\
+             truth among top-level covers up to unknown arguments: {}\n\
              exactly one minimum-cardinality cover: {}\n\
              sequential sessions ({}): truth in top-level {}, in minimum-cardinality {}\n\
              other sessions ({}): truth in top-level {}, in minimum-cardinality {}\n",
@@ -178,6 +190,7 @@ impl Report {
             self.errors,
             rate(self.truth_in_top_level),
             rate(self.truth_in_min_cardinality),
+            rate(self.truth_in_top_level_up_to_unknown),
             rate(self.exactly_one_min_cardinality),
             self.sequential.sessions,
             rate(self.sequential.truth_in_top_level),

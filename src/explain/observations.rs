@@ -8,9 +8,9 @@
 use miette::Diagnostic;
 use thiserror::Error;
 
+use crate::ir::print;
 use crate::ir::{Domain, Fact, GroundTask, Symbol, TaskKind, Value};
 use crate::logic::{self, EvalError, State};
-use crate::output::sexpr;
 use crate::source::{Source, Span};
 use crate::syntax::{self, SyntaxError, ast};
 
@@ -354,7 +354,7 @@ pub fn replay(domain: &Domain, init: &[Fact], actions: Vec<Action>) -> Result<Ob
                 let literal = failing_literal(domain, state, op, &task.args).map_err(eval_err)?;
                 return Err(ObservationError::NotApplicable {
                     step,
-                    action: sexpr::ground(action.0, &action.1),
+                    action: print::ground(action.0, &action.1),
                     literal,
                     span: action.2,
                 });
@@ -373,7 +373,7 @@ fn failing_literal(
     args: &[Value],
 ) -> Result<String, EvalError> {
     let operator = &domain.operators[op.index()];
-    let printer = sexpr::Printer { domain, vars: &operator.vars };
+    let printer = print::Printer { domain, vars: &operator.vars };
     let literal = match logic::failing_conjunct(domain, state, op, args)? {
         Some(i) => match &operator.pre {
             crate::ir::Cond::And(items) => printer.cond(&items[i]),

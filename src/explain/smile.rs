@@ -12,7 +12,7 @@
 use super::Observations;
 use super::observations::{ObservationError, Step, with_states};
 use crate::ir::{Domain, Fact, Symbol, Value};
-use crate::syntax::canonical;
+use crate::source::canonical;
 use crate::tree::Intention;
 
 /// Whether a JSON document looks like a SMILE demonstration.

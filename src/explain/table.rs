@@ -107,6 +107,11 @@ impl Table {
         ids.iter().copied().find(|&id| self.nodes[id as usize].intention == *intention)
     }
 
+    /// The nodes of a task over a span.
+    pub fn over(&self, task: TaskId, start: u32, end: u32) -> &[NodeId] {
+        self.index.get(&(task, start, end)).map_or(&[], |ids| ids.as_slice())
+    }
+
     /// The nodes starting at an observation position (none past the end), in creation order.
     pub fn starting_at(&self, pos: usize) -> Range<NodeId> {
         self.by_start.get(pos).cloned().unwrap_or_default()

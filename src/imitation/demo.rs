@@ -19,7 +19,7 @@ use indexmap::IndexMap;
 
 use super::ImitationError;
 use super::scene::{Object, Reach, Scene};
-use crate::syntax::canonical;
+use crate::source::canonical;
 
 fn numbered_parent(id: &str) -> Option<&str> {
     let (whole, n) = id.rsplit_once('_')?;

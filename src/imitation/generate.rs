@@ -13,7 +13,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::scene::{Object, Pose, Reach, Scene};
-use crate::syntax::canonical;
+use crate::source::canonical;
 
 fn is(o: &Object, ty: &str) -> bool {
     canonical(&o.kind) == ty

@@ -104,7 +104,7 @@ pub fn skill_method(
 
 /// The domain's text with the skill `name` learned from `obs` added as its last method.
 pub fn learn(d: &CompiledDomain, text: &str, obs: &Observations, name: &str) -> Result<String, ImitationError> {
-    let skill = crate::syntax::canonical(name);
+    let skill = crate::source::canonical(name);
     if d.domain.task(Symbol::intern(&skill)).is_some() || d.domain.task(Symbol::intern(&format!("!{skill}"))).is_some()
     {
         return Err(ImitationError::SkillName(skill));
@@ -130,7 +130,7 @@ fn items_close(text: &str, name: Symbol) -> Option<usize> {
         let items = f.as_list()?;
         let head = items.first()?.as_symbol()?;
         let named = items.get(1)?.as_symbol()?;
-        if crate::syntax::canonical(head) != "defdomain" || crate::syntax::canonical(named) != name.as_str() {
+        if crate::source::canonical(head) != "defdomain" || crate::source::canonical(named) != name.as_str() {
             return None;
         }
         let list = items.get(2).filter(|l| l.as_list().is_some())?;

@@ -18,7 +18,7 @@ use pathfinding::kuhn_munkres::kuhn_munkres;
 use pathfinding::matrix::Matrix;
 
 use super::scene::Scene;
-use crate::syntax::canonical;
+use crate::source::canonical;
 
 /// What agreeing types are worth.
 pub const TYPE_WEIGHT: i64 = 1;

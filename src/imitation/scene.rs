@@ -14,7 +14,7 @@ use serde::{Deserialize, Serialize};
 use super::ImitationError;
 use crate::explain::smile;
 use crate::ir::{Fact, Symbol, Value};
-use crate::syntax::canonical;
+use crate::source::canonical;
 
 /// One object of a scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -5,6 +5,7 @@
 //! on items for diagnostics only; nothing here refers to the AST.
 
 mod network;
+pub mod print;
 mod symbol;
 mod value;
 

@@ -3,6 +3,5 @@
 pub mod explanation;
 pub mod imitation;
 pub mod plan;
-pub mod sexpr;
 pub mod tables;
 pub mod trees;

@@ -3,8 +3,8 @@
 use serde::Serialize;
 use serde_json::Value as Json;
 
-use super::sexpr;
 use super::trees::{intention_json, tree_dot, tree_json, tree_text};
+use crate::ir::print;
 use crate::ir::{Domain, Fact, GroundTask};
 use crate::planner::{Outcome, Reason, Status};
 use crate::tree::{Intention, Tree};
@@ -20,7 +20,7 @@ pub struct View<'a> {
 }
 
 fn action(domain: &Domain, t: &GroundTask) -> String {
-    sexpr::ground(domain.tasks[t.task.index()].name, &t.args)
+    print::ground(domain.tasks[t.task.index()].name, &t.args)
 }
 
 pub(crate) fn action_json(domain: &Domain, t: &GroundTask) -> Json {
@@ -73,7 +73,7 @@ impl View<'_> {
             if let Some(state) = &plan.final_state {
                 out.push_str("final state:\n");
                 for f in state {
-                    out.push_str(&format!("  {}\n", sexpr::ground(f.pred, &f.args)));
+                    out.push_str(&format!("  {}\n", print::ground(f.pred, &f.args)));
                 }
             }
         }

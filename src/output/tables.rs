@@ -2,8 +2,8 @@
 
 use serde::Serialize;
 
-use super::sexpr::Printer;
 use crate::causes::Causes;
+use crate::ir::print::Printer;
 use crate::ir::{Domain, TaskKind, Term, VarId, Vars};
 
 /// The planner table as text.

@@ -9,8 +9,9 @@ mod forms;
 mod scan;
 mod sexp;
 
+pub use crate::source::canonical;
 pub use error::SyntaxError;
-pub use sexp::{Sexp, SexpKind, canonical};
+pub use sexp::{Sexp, SexpKind};
 
 use crate::source::Source;
 

@@ -5,7 +5,7 @@ use pest_derive::Parser;
 
 use super::error::SyntaxError;
 use super::scan::{MAX_NESTING, Scan, scan};
-use crate::source::Span;
+use crate::source::{Span, canonical};
 
 #[derive(Parser)]
 #[grammar = "../grammar/htn.pest"]
@@ -65,12 +65,6 @@ impl Sexp {
             SexpKind::String(_) => "a string",
         }
     }
-}
-
-/// The canonical form of a symbol: SHOP reads symbols case-insensitively, so htnc folds them
-/// to lower case once, here, and nothing later compares case.
-pub fn canonical(text: &str) -> String {
-    text.to_lowercase()
 }
 
 /// Parses a whole text into its top-level s-expressions, collecting every syntax error.

@@ -1,6 +1,6 @@
-//! IR back to s-expression text, with variable names, for dumps and messages.
+//! IR back to s-expression text, with variable names, for dumps, messages and diagnostics.
 
-use crate::ir::{Cond, Domain, Network, Shape, TaskTemplate, Term, Value, Vars};
+use super::{Cond, Domain, Network, Shape, TaskTemplate, Term, Value, Vars};
 
 /// Prints IR items of one clause (its variables give the names).
 pub struct Printer<'a> {
