@@ -11,6 +11,7 @@ pub mod geometry;
 pub mod hooks;
 pub mod imitation;
 pub mod ir;
+pub mod json;
 pub mod logic;
 pub mod output;
 pub mod pipeline;

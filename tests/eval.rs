@@ -16,9 +16,9 @@ const DOMAIN: &str = "(defdomain d
    (:method (guarded) ((ready)) ((!b)))
    (:method (top) () ((!a) (guarded)))))";
 
-fn outcomes(lines: &[serde_json::Value]) -> Vec<Outcome> {
+fn outcomes(name: &str, lines: &[serde_json::Value]) -> Vec<Outcome> {
     let d = common::compile("d.htn", DOMAIN);
-    let path = common::scratch("eval-truth").join("corpus.jsonl");
+    let path = common::scratch("eval-truth").join(format!("{name}.jsonl"));
     let text: String = lines.iter().map(|l| format!("{l}\n")).collect();
     std::fs::write(&path, text).expect("write");
     let sessions = read_corpus(&path, None).expect("corpus");
@@ -32,7 +32,7 @@ fn truth_is_exact_and_up_to_unknown_separately() {
         "id": "s1", "goal": ["go", "k", "z"], "init": [], "actions": [["!c", "k"]],
         "tree": {"task": ["go", "k", "z"], "children": [["!c", "k"]]}
     });
-    let o = &outcomes(&[session])[0];
+    let o = &outcomes("exact", &[session])[0];
     assert!(!o.truth_in_top_level && !o.truth_in_min_cardinality, "`?_y` is unknown, so not exactly the goal");
     assert!(o.truth_in_top_level_up_to_unknown);
     assert_eq!(o.miss, Some(Miss::UnknownArguments));
@@ -54,7 +54,7 @@ fn reasons_come_from_the_true_tree_not_from_the_corpus_flags() {
         "tree": {"task": ["top"], "children": [["!a"], {"task": ["guarded"], "children": [["!b"]]}]},
         "interleaved": false, "sequential": true
     });
-    let out = outcomes(&[interleaved, no_cause]);
+    let out = outcomes("reasons", &[interleaved, no_cause]);
     assert_eq!(out[0].miss, Some(Miss::Interleaved));
     let missed = out[0].missed.as_ref().expect("the node");
     assert_eq!((missed.task.as_str(), missed.leaves.as_slice()), ("(pair)", &[0, 2][..]));

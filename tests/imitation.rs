@@ -64,7 +64,8 @@ fn replay(d: &CompiledDomain, scene: &Scene, im: &Imitation) -> Vec<Vec<Fact>> {
     let plan = &im.outcome.plans[0];
     let actions =
         plan.actions.iter().map(|a| (d.domain.tasks[a.task.index()].name, a.args.clone(), None)).collect::<Vec<_>>();
-    let obs = observations::replay(&d.domain, &scene.facts(), actions).unwrap_or_else(|e| panic!("invalid plan: {e}"));
+    let obs =
+        observations::replay(&d.domain, &scene.facts(), actions).unwrap_or_else(|e| panic!("invalid plan: {e:?}"));
     obs.states.iter().map(|s| s.facts(&d.domain)).collect()
 }
 
@@ -305,7 +306,8 @@ fn imitate_from_the_command_line() {
     std::fs::write(&scene_path, r#"{"objects": [{"id": "a", "type": "Block", "parent": "nowhere"}]}"#).expect("write");
     let bad = common::htnc(&["imitate", "domains/baxter.htn", demo, scene_path.to_str().expect("path")]);
     assert_eq!(bad.code, 1);
-    assert!(bad.stderr.contains("parent `nowhere`, which is not an object of the scene"), "{}", bad.stderr);
+    assert!(bad.stderr.contains("$.objects[0].parent: object `a` has parent `nowhere`"), "{}", bad.stderr);
+    assert!(bad.stderr.contains("scene.json:1:53"), "line and column: {}", bad.stderr);
     std::fs::remove_dir_all(&tmp).ok();
 }
 

@@ -38,7 +38,7 @@ fn the_first_100_goals_plan_and_their_actions_replay() {
             })
             .collect();
         if let Err(e) = htnc::explain::observations::replay(&d.domain, &facts, actions) {
-            panic!("{}: the corpus' actions do not replay: {e}", s["id"]);
+            panic!("{}: the corpus' actions do not replay: {e:?}", s["id"]);
         }
     }
 }

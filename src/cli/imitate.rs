@@ -70,9 +70,11 @@ fn read_json(source: &Source) -> Result<serde_json::Value, ExitCode> {
 
 fn read_scene(path: &Path) -> Result<Result<Scene, ExitCode>, CliError> {
     let source = common::read(path)?;
-    Ok(Scene::from_json(&source.text).map_err(|e| {
-        eprintln!("error: in scene {}:", path.display());
-        fail(&e, &source)
+    Ok(Scene::from_json(&source.text).map_err(|errors| {
+        for e in &errors {
+            eprint!("{}", render(e, &source, common::style()));
+        }
+        ExitCode::from(1)
     }))
 }
 

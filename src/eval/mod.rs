@@ -161,7 +161,7 @@ pub fn score(domain: &Domain, causes: &Causes, common: &[Fact], s: &Session, tim
         Ok(o) => o,
         Err(e) => {
             out.miss = Some(Miss::NotApplicable);
-            out.error = Some(e.to_string());
+            out.error = Some(e.iter().map(ToString::to_string).collect::<Vec<_>>().join("; "));
             return finish(out);
         }
     };

@@ -10,8 +10,10 @@
 //! `"move arm and grasp"` is `!move-arm-and-grasp`, `"move object"` is `move-object`.
 
 use super::Observations;
+use super::observations::json::Shapes;
 use super::observations::{ObservationError, Step, with_states};
 use crate::ir::{Domain, Fact, Symbol, Value};
+use crate::json::{JsonPath, Locator};
 use crate::source::canonical;
 use crate::tree::Intention;
 
@@ -23,13 +25,7 @@ pub fn is_smile(json: &serde_json::Value) -> bool {
         .is_some_and(|s| s.get("task").is_some() && s.get("state").is_some_and(|st| st.is_object()))
 }
 
-fn shape(at: String, expected: &str) -> ObservationError {
-    ObservationError::Shape {
-        at,
-        expected: expected.to_string(),
-        help: "a SMILE step is {\"state\": {\"objects\": {ID: TYPE, …}, \"gripping\": [LEFT, RIGHT]}, \"task\": NAME, \"args\": [ARG, …]}".to_string(),
-    }
-}
+const STEP_HELP: &str = "a SMILE step is {\"state\": {\"objects\": {ID: TYPE, …}, \"gripping\": [LEFT, RIGHT]}, \"task\": NAME, \"args\": [ARG, …]}";
 
 /// The symbol of a SMILE task name (`!`-prefixed for observed actions).
 pub fn task_symbol(name: &str, action: bool) -> Symbol {
@@ -37,45 +33,46 @@ pub fn task_symbol(name: &str, action: bool) -> Symbol {
     Symbol::intern(&if action { format!("!{base}") } else { base })
 }
 
-fn state_facts(state: &serde_json::Value, at: &str) -> Result<Vec<Fact>, ObservationError> {
-    let objects = state
-        .get("objects")
-        .and_then(|o| o.as_object())
-        .ok_or_else(|| shape(format!("{at}.objects"), "an object of id → type"))?;
+fn state_facts(state: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> Option<Vec<Fact>> {
+    let objects = match state.get("objects").and_then(|o| o.as_object()) {
+        Some(o) => o,
+        None => return shapes.expect(&at.key("objects"), "an object of id → type"),
+    };
     let mut facts = Vec::with_capacity(objects.len() + 2);
+    let mut ok = true;
     for (id, ty) in objects {
-        let ty = ty.as_str().ok_or_else(|| shape(format!("{at}.objects.{id}"), "a type name (a string)"))?;
-        facts.push(Fact {
-            pred: Symbol::intern("type"),
-            args: Box::new([Value::sym(&canonical(id)), Value::sym(&canonical(ty))]),
-        });
+        match ty.as_str() {
+            Some(ty) => facts.push(Fact {
+                pred: Symbol::intern("type"),
+                args: Box::new([Value::sym(&canonical(id)), Value::sym(&canonical(ty))]),
+            }),
+            None => ok = shapes.expect::<()>(&at.key("objects").key(id), "a type name (a string)").is_some(),
+        }
     }
-    let gripping = state
-        .get("gripping")
-        .and_then(|g| g.as_array())
-        .filter(|g| g.len() == 2)
-        .ok_or_else(|| shape(format!("{at}.gripping"), "[LEFT, RIGHT]"))?;
+    let gripping = match state.get("gripping").and_then(|g| g.as_array()).filter(|g| g.len() == 2) {
+        Some(g) => g,
+        None => return shapes.expect(&at.key("gripping"), "[LEFT, RIGHT]"),
+    };
     for (arm, held) in gripping.iter().enumerate() {
-        let held =
-            held.as_str().ok_or_else(|| shape(format!("{at}.gripping[{arm}]"), "an object id or \"nothing\""))?;
-        facts.push(Fact {
-            pred: Symbol::intern("gripping"),
-            args: Box::new([Value::Float(arm as f64 + 1.0), Value::sym(&canonical(held))]),
-        });
+        match held.as_str() {
+            Some(held) => facts.push(Fact {
+                pred: Symbol::intern("gripping"),
+                args: Box::new([Value::Float(arm as f64 + 1.0), Value::sym(&canonical(held))]),
+            }),
+            None => ok = shapes.expect::<()>(&at.key("gripping").index(arm), "an object id or \"nothing\"").is_some(),
+        }
     }
-    Ok(facts)
+    ok.then_some(facts)
 }
 
-fn args(step: &serde_json::Value, at: &str) -> Result<Box<[Value]>, ObservationError> {
-    let items = step
-        .get("args")
-        .and_then(|a| a.as_array())
-        .ok_or_else(|| shape(format!("{at}.args"), "an array of arguments"))?;
-    items
-        .iter()
-        .enumerate()
-        .map(|(i, a)| value(a).map_err(|e| shape(format!("{at}.args[{i}]"), &e.to_string())))
-        .collect()
+fn args(step: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> Option<Box<[Value]>> {
+    let Some(items) = step.get("args").filter(|a| a.is_array()) else {
+        return shapes.expect(&at.key("args"), "an array of arguments");
+    };
+    // The arguments as a task without a name: reuse the task reader on `["", ARG…]`.
+    let mut task = vec![serde_json::Value::String(String::new())];
+    task.extend(items.as_array().into_iter().flatten().cloned());
+    shapes.task_with(&serde_json::Value::Array(task), &at.key("args"), value).map(|(_, a)| a)
 }
 
 /// An argument: a non-empty array of equally long arrays of numbers (a rotation R, a
@@ -95,53 +92,72 @@ pub(crate) fn value(json: &serde_json::Value) -> Result<Value, crate::ir::JsonVa
     }
 }
 
-fn name(step: &serde_json::Value, at: &str) -> Result<String, ObservationError> {
-    step.get("task")
-        .and_then(|t| t.as_str())
-        .map(str::to_string)
-        .ok_or_else(|| shape(format!("{at}.task"), "a task name"))
+fn name(step: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> Option<String> {
+    match step.get("task").and_then(|t| t.as_str()) {
+        Some(n) => Some(n.to_string()),
+        None => shapes.expect(&at.key("task"), "a task name"),
+    }
 }
 
-/// The observations of a demonstration, with its given states.
-pub fn observations(json: &serde_json::Value, domain: &Domain) -> Result<Observations, ObservationError> {
-    let steps = json
-        .get("steps")
-        .and_then(|s| s.as_array())
-        .ok_or_else(|| shape("$.steps".to_string(), "an array of steps"))?;
-    let mut given: Vec<Step> = Vec::with_capacity(steps.len());
+/// The observations of a demonstration, with its given states (errors without spans).
+pub fn observations(json: &serde_json::Value, domain: &Domain) -> Result<Observations, Vec<ObservationError>> {
+    read(json, domain, &Locator::none())
+}
+
+/// The observations of a demonstration, every shape error collected and located.
+pub(crate) fn read(
+    json: &serde_json::Value,
+    domain: &Domain,
+    locator: &Locator<'_>,
+) -> Result<Observations, Vec<ObservationError>> {
+    let mut shapes = Shapes::new(locator, STEP_HELP);
+    let at = JsonPath::root().key("steps");
+    let Some(steps) = json.get("steps").and_then(|s| s.as_array()) else {
+        return Err(shapes.expect::<()>(&at, "an array of steps").map_or(shapes.errors, |_| Vec::new()));
+    };
+    let mut given: Vec<Option<Step>> = Vec::with_capacity(steps.len());
     for (i, step) in steps.iter().enumerate() {
-        let at = format!("$.steps[{i}]");
-        let state = step.get("state").ok_or_else(|| shape(format!("{at}.state"), "a state"))?;
-        given.push((
-            state_facts(state, &format!("{at}.state"))?,
-            (task_symbol(&name(step, &at)?, true), args(step, &at)?),
-        ));
+        let at = at.index(i);
+        let state = match step.get("state") {
+            Some(state) => state_facts(state, &mut shapes, &at.key("state")),
+            None => shapes.expect(&at.key("state"), "a state"),
+        };
+        let name = name(step, &mut shapes, &at);
+        let args = args(step, &mut shapes, &at);
+        let span = shapes.span(&at);
+        given.push(
+            state.zip(name.zip(args)).map(|(state, (name, args))| (state, (task_symbol(&name, true), args, span))),
+        );
     }
-    with_states(domain, given)
+    match given.into_iter().collect::<Option<Vec<Step>>>() {
+        Some(steps) if shapes.errors.is_empty() => with_states(domain, steps),
+        _ => Err(shapes.errors),
+    }
 }
 
 /// The demonstration's ground truth as intentions of the domain: an element names an action
 /// if the domain has it as a primitive task (`press dock toggle`), else a compound task. Extra
 /// arguments beyond the task's arity (the state copct gives `open dock drawer`, which the span
 /// determines) are left out.
-pub fn ground_truth(json: &serde_json::Value, domain: &Domain) -> Result<Vec<Intention>, ObservationError> {
+pub fn ground_truth(json: &serde_json::Value, domain: &Domain) -> Result<Vec<Intention>, Vec<ObservationError>> {
     let Some(items) = json.get("ground_truth").and_then(|g| g.as_array()) else { return Ok(Vec::new()) };
-    items
-        .iter()
-        .enumerate()
-        .map(|(i, step)| {
-            let at = format!("$.ground_truth[{i}]");
-            let n = name(step, &at)?;
-            let task = domain
-                .task(task_symbol(&n, true))
-                .or_else(|| domain.task(task_symbol(&n, false)))
-                .ok_or_else(|| shape(format!("{at}.task"), &format!("a task of the domain (`{n}` is not)")))?;
-            let arity = domain.tasks[task.index()].arity;
-            let values = args(step, &at)?;
-            if values.len() < arity {
-                return Err(shape(format!("{at}.args"), &format!("{arity} arguments")));
-            }
-            Ok(Intention { task, args: values.iter().take(arity).cloned().map(Some).collect() })
-        })
-        .collect()
+    let locator = Locator::none();
+    let mut shapes = Shapes::new(&locator, STEP_HELP);
+    let mut out = Vec::with_capacity(items.len());
+    for (i, step) in items.iter().enumerate() {
+        let at = JsonPath::root().key("ground_truth").index(i);
+        let (Some(n), Some(values)) = (name(step, &mut shapes, &at), args(step, &mut shapes, &at)) else { continue };
+        let task = domain.task(task_symbol(&n, true)).or_else(|| domain.task(task_symbol(&n, false)));
+        let Some(task) = task else {
+            shapes.expect::<()>(&at.key("task"), &format!("a task of the domain (`{n}` is not)"));
+            continue;
+        };
+        let arity = domain.tasks[task.index()].arity;
+        if values.len() < arity {
+            shapes.expect::<()>(&at.key("args"), &format!("{arity} arguments"));
+            continue;
+        }
+        out.push(Intention { task, args: values.iter().take(arity).cloned().map(Some).collect() });
+    }
+    if shapes.errors.is_empty() { Ok(out) } else { Err(shapes.errors) }
 }

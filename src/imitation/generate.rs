@@ -12,7 +12,8 @@ use rand::seq::{IndexedRandom, SliceRandom};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::scene::{Object, Pose, Reach, Scene};
+use super::scene::{Object, Pose, Reach, Relation, Scene};
+use crate::ir::Value;
 use crate::source::canonical;
 
 fn is(o: &Object, ty: &str) -> bool {
@@ -23,11 +24,6 @@ fn fresh_ids(rng: &mut ChaCha8Rng, prefix: &str, n: usize) -> Vec<String> {
     let mut ids: Vec<String> = (1..=n).map(|k| format!("{prefix}-{k}")).collect();
     ids.shuffle(rng);
     ids
-}
-
-/// A pose's `R` and `t` as JSON arrays, as relations write them.
-fn pose_json(pose: &Pose) -> (serde_json::Value, serde_json::Value) {
-    (serde_json::json!(pose.r()), serde_json::json!(pose.t()))
 }
 
 fn small_pose(rng: &mut ChaCha8Rng, spread: f64) -> Pose {
@@ -143,8 +139,8 @@ fn dock(demo: &Scene, rng: &mut ChaCha8Rng) -> Scene {
     objects.shuffle(rng);
     let drawer_id = "drawer".to_string();
     let target = |mode: &str, pose: Pose| {
-        let (r, t) = pose_json(&pose);
-        vec![drawer_id.clone().into(), mode.into(), case.clone().into(), r, t]
+        let (r, t) = pose.values();
+        Relation::new("drawer-target", vec![Value::sym(&drawer_id), Value::sym(mode), Value::sym(&case), r, t])
     };
     let open = Pose::planar(0.0, rng.random_range(3.4..3.9), rng.random_range(-0.05..0.05), 0.025);
     let shut = Pose::planar(0.0, rng.random_range(0.0..0.2), rng.random_range(-0.05..0.05), 0.025);
@@ -155,14 +151,10 @@ fn dock(demo: &Scene, rng: &mut ChaCha8Rng) -> Scene {
         rng.random_range(6.0..8.0),
     );
     let spot = |place: &str, pose: Pose| {
-        let (r, t) = pose_json(&pose);
-        vec!["free-spot".into(), place.into(), r, t]
+        let (r, t) = pose.values();
+        Relation::new("free-spot", vec![Value::sym(place), r, t])
     };
-    let mut relations = vec![
-        [vec!["drawer-target".into()], target("open", open)].concat(),
-        [vec!["drawer-target".into()], target("closed", shut)].concat(),
-        spot("discard-bin", bin),
-    ];
+    let mut relations = vec![target("open", open), target("closed", shut), spot("discard-bin", bin)];
     for s in &spots {
         relations.push(spot(s, small_pose(rng, 0.2)));
     }

@@ -38,15 +38,22 @@ pub enum ImitationError {
     SceneJson {
         /// The reader's message.
         message: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
+        /// Where the reader stopped.
+        #[label("here")]
+        span: Span,
     },
     /// A scene that reads but does not hang together.
-    #[error("inconsistent scene: {0}")]
+    #[error("inconsistent scene: {at}: {message}")]
     #[diagnostic(code(htnc::imitation::scene), help("fix the scene file"))]
-    Scene(String),
+    Scene {
+        /// Where in the scene (a JSON path).
+        at: String,
+        /// What is wrong.
+        message: String,
+        /// The value at that path.
+        #[label("here")]
+        span: Option<Span>,
+    },
     /// A demonstration that cannot be turned into a scene.
     #[error("{0}")]
     #[diagnostic(

@@ -14,6 +14,8 @@ use serde::{Deserialize, Serialize};
 use super::ImitationError;
 use crate::explain::smile;
 use crate::ir::{Fact, Symbol, Value};
+use crate::json::{JsonPath, Locator};
+use crate::source::Span;
 use crate::source::canonical;
 
 /// One object of a scene.
@@ -181,7 +183,43 @@ pub struct Scene {
     pub reach: Reach,
     /// Further facts, each `[PREDICATE, ARG…]`; arrays of equally long number arrays are matrices.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub relations: Vec<Vec<serde_json::Value>>,
+    pub relations: Vec<Relation>,
+}
+
+/// A further fact of a scene, `[PREDICATE, ARG…]` in JSON: always a predicate name and values.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "Vec<serde_json::Value>", into = "Vec<serde_json::Value>")]
+pub struct Relation {
+    /// The predicate (canonical).
+    pub pred: Symbol,
+    /// Its arguments.
+    pub args: Vec<Value>,
+}
+
+impl Relation {
+    /// A relation of these values.
+    pub fn new(pred: &str, args: Vec<Value>) -> Relation {
+        Relation { pred: Symbol::intern(&canonical(pred)), args }
+    }
+}
+
+impl TryFrom<Vec<serde_json::Value>> for Relation {
+    type Error = String;
+
+    fn try_from(items: Vec<serde_json::Value>) -> Result<Relation, String> {
+        let Some(pred) = items.first().and_then(|n| n.as_str()) else {
+            return Err("a relation is [PREDICATE, ARG…] with a predicate name first".to_string());
+        };
+        let args = items[1..].iter().map(smile::value).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
+        Ok(Relation::new(pred, args))
+    }
+}
+
+impl From<Relation> for Vec<serde_json::Value> {
+    fn from(r: Relation) -> Vec<serde_json::Value> {
+        let args = r.args.iter().map(|a| serde_json::to_value(a).unwrap_or(serde_json::Value::Null));
+        std::iter::once(serde_json::Value::String(r.pred.as_str().to_string())).chain(args).collect()
+    }
 }
 
 fn empty_hands() -> [String; 2] {
@@ -192,70 +230,88 @@ fn empty_hands() -> [String; 2] {
 pub const ARMS: [&str; 2] = ["left", "right"];
 
 impl Scene {
-    /// Reads a scene, checking that ids are unique, parents exist and part-whole is a forest.
-    pub fn from_json(text: &str) -> Result<Scene, ImitationError> {
-        let mut scene: Scene = serde_json::from_str(text).map_err(|e| ImitationError::SceneJson {
-            message: e.to_string(),
-            line: e.line(),
-            column: e.column(),
+    /// Reads a scene, checking that ids are unique, parents exist and part-whole is a forest;
+    /// every inconsistency is reported, each with its place in the file.
+    pub fn from_json(text: &str) -> Result<Scene, Vec<ImitationError>> {
+        let mut scene: Scene = serde_json::from_str(text).map_err(|e| {
+            let at = crate::explain::observations::offset_of(text, e.line(), e.column());
+            vec![ImitationError::SceneJson { message: e.to_string(), span: Span::new(at, at) }]
         })?;
         for o in &mut scene.objects {
             o.id = canonical(&o.id);
             o.parent = o.parent.as_deref().map(canonical);
         }
         scene.gripping = scene.gripping.map(|g| canonical(&g));
-        scene.validate()?;
-        Ok(scene)
+        let errors = scene.problems(&Locator::new(text));
+        if errors.is_empty() { Ok(scene) } else { Err(errors) }
     }
 
-    fn validate(&self) -> Result<(), ImitationError> {
-        let bad = |why: String| Err(ImitationError::Scene(why));
+    /// Every inconsistency of the scene, located in its text.
+    fn problems(&self, locator: &Locator<'_>) -> Vec<ImitationError> {
+        let mut errors = Vec::new();
+        let mut bad = |at: JsonPath, message: String| {
+            errors.push(ImitationError::Scene { at: at.to_string(), message, span: locator.span(&at) });
+        };
+        let objects = JsonPath::root().key("objects");
         let mut index = HashMap::new();
         for (i, o) in self.objects.iter().enumerate() {
             if index.insert(o.id.as_str(), i).is_some() {
-                return bad(format!("object `{}` is listed twice (ids are compared case-insensitively)", o.id));
+                bad(
+                    objects.index(i).key("id"),
+                    format!("object `{}` is listed twice (ids are compared case-insensitively)", o.id),
+                );
             }
         }
-        for o in &self.objects {
-            let mut at = o;
-            for _ in 0..=self.objects.len() {
-                let Some(p) = &at.parent else { break };
-                let Some(&i) = index.get(p.as_str()) else {
-                    return bad(format!("object `{}` has parent `{p}`, which is not an object of the scene", at.id));
-                };
-                at = &self.objects[i];
-                if at.id == o.id {
-                    return bad(format!("object `{}` is its own ancestor", o.id));
+        for (i, o) in self.objects.iter().enumerate() {
+            let at = objects.index(i);
+            match o.parent.as_deref() {
+                Some(p) if !index.contains_key(p) => {
+                    bad(
+                        at.key("parent"),
+                        format!("object `{}` has parent `{p}`, which is not an object of the scene", o.id),
+                    );
+                }
+                Some(_) if self.is_own_ancestor(i, &index) => {
+                    bad(at.key("parent"), format!("object `{}` is its own ancestor", o.id));
+                }
+                None if o.pose.is_some() => {
+                    bad(at.key("pose"), format!("object `{}` has a pose but no parent to be relative to", o.id));
+                }
+                _ => {}
+            }
+        }
+        for (k, held) in self.gripping.iter().enumerate() {
+            let at = JsonPath::root().key("gripping").index(k);
+            if held != "nothing" && !index.contains_key(held.as_str()) {
+                bad(at, format!("a gripper holds `{held}`, which is not an object of the scene"));
+            } else if self.object(held).is_some_and(|o| o.pose.is_some()) {
+                bad(at, format!("`{held}` is held, so it cannot also rest somewhere (drop its pose)"));
+            }
+        }
+        for (arm, places) in [("left", &self.reach.left), ("right", &self.reach.right)] {
+            if let Places::Some(ids) = places {
+                for (i, id) in ids.iter().enumerate() {
+                    if !index.contains_key(canonical(id).as_str()) {
+                        let at = JsonPath::root().key("reach").key(arm).index(i);
+                        bad(at, format!("reach lists `{id}`, which is not an object of the scene"));
+                    }
                 }
             }
-            if o.pose.is_some() && o.parent.is_none() {
-                return bad(format!("object `{}` has a pose but no parent to be relative to", o.id));
+        }
+        errors
+    }
+
+    /// Whether following parents from object `i` leads back to it.
+    fn is_own_ancestor(&self, i: usize, index: &HashMap<&str, usize>) -> bool {
+        let mut at = i;
+        for _ in 0..self.objects.len() {
+            match self.objects[at].parent.as_deref().and_then(|p| index.get(p)) {
+                Some(&next) if next == i => return true,
+                Some(&next) => at = next,
+                None => return false,
             }
         }
-        for held in &self.gripping {
-            if held != "nothing" && !index.contains_key(held.as_str()) {
-                return bad(format!("a gripper holds `{held}`, which is not an object of the scene"));
-            }
-            if self.object(held).is_some_and(|o| o.pose.is_some()) {
-                return bad(format!("`{held}` is held, so it cannot also rest somewhere (drop its pose)"));
-            }
-        }
-        for places in [&self.reach.left, &self.reach.right] {
-            if let Places::Some(ids) = places
-                && let Some(id) = ids.iter().find(|id| !index.contains_key(canonical(id).as_str()))
-            {
-                return bad(format!("reach lists `{id}`, which is not an object of the scene"));
-            }
-        }
-        for (i, r) in self.relations.iter().enumerate() {
-            if !r.first().is_some_and(|n| n.is_string()) {
-                return bad(format!("relations[{i}] must be [PREDICATE, ARG…] with a predicate name first"));
-            }
-            if let Some(e) = r[1..].iter().find_map(|a| smile::value(a).err()) {
-                return bad(format!("relations[{i}]: {e}"));
-            }
-        }
-        Ok(())
+        false
     }
 
     /// The object of this id.
@@ -314,9 +370,7 @@ impl Scene {
             }
         }
         for r in &self.relations {
-            let name = r[0].as_str().map(canonical).unwrap_or_default();
-            let args = r[1..].iter().filter_map(|a| smile::value(a).ok()).collect();
-            facts.push(fact(&name, args));
+            facts.push(Fact { pred: r.pred, args: r.args.clone().into() });
         }
         facts
     }

@@ -1,0 +1,172 @@
+//! The JSON forms of observations: `{"init": [FACT…], "actions": [[NAME, ARG…], …]}` and
+//! `{"steps": [{"state": [FACT…], "action": [NAME, ARG…]}, …]}`. Every shape error of the
+//! document is collected, each with its JSON path and, when the text is known, its span.
+
+use super::{Action, ObservationError, Observations, Step, replay, with_states};
+use crate::ir::{Domain, Fact, Symbol, Value};
+use crate::json::{JsonPath, Locator};
+use crate::source::canonical;
+
+const SCHEMA_HELP: &str = "observations are {\"init\": [FACT…], \"actions\": [[NAME, ARG…], …]} or {\"steps\": [{\"state\": [FACT…], \"action\": [NAME, ARG…]}, …]}; a FACT is [PREDICATE, ARG…]";
+
+/// Shape errors of one document, with their places.
+pub(crate) struct Shapes<'a, 'l> {
+    locator: &'l Locator<'a>,
+    help: &'static str,
+    /// The errors so far.
+    pub errors: Vec<ObservationError>,
+}
+
+impl<'a, 'l> Shapes<'a, 'l> {
+    /// Collects errors of a document whose format `help` describes.
+    pub fn new(locator: &'l Locator<'a>, help: &'static str) -> Self {
+        Shapes { locator, help, errors: Vec::new() }
+    }
+
+    /// Records that the value at `at` should be `expected`; `None`, for `?`-free chaining.
+    pub fn expect<T>(&mut self, at: &JsonPath, expected: &str) -> Option<T> {
+        let help = self.help.to_string();
+        self.with_help(at, expected, help)
+    }
+
+    /// Like `expect`, with a help line of its own.
+    pub fn with_help<T>(&mut self, at: &JsonPath, expected: &str, help: String) -> Option<T> {
+        let span = self.locator.span(at);
+        self.errors.push(ObservationError::Shape { at: at.to_string(), expected: expected.to_string(), help, span });
+        None
+    }
+
+    /// Where a value is.
+    pub fn span(&self, at: &JsonPath) -> Option<crate::source::Span> {
+        self.locator.span(at)
+    }
+
+    /// `[NAME, ARG…]` as a name and values (arrays become lists).
+    pub fn task(&mut self, json: &serde_json::Value, at: &JsonPath) -> Option<(Symbol, Box<[Value]>)> {
+        self.task_with(json, at, Value::from_json)
+    }
+
+    /// `[NAME, ARG…]` as a name and values, converted by `value`.
+    pub fn task_with<E: std::fmt::Display>(
+        &mut self,
+        json: &serde_json::Value,
+        at: &JsonPath,
+        value: impl Fn(&serde_json::Value) -> Result<Value, E>,
+    ) -> Option<(Symbol, Box<[Value]>)> {
+        let Some(items) = json.as_array() else { return self.expect(at, "an array [NAME, ARG…]") };
+        let name = match items.first().and_then(|n| n.as_str()) {
+            Some(n) => Symbol::intern(&canonical(n)),
+            None => return self.expect(&at.index(0), "a name (a string)"),
+        };
+        let mut args = Vec::with_capacity(items.len().saturating_sub(1));
+        for (i, a) in items.iter().enumerate().skip(1) {
+            match value(a) {
+                Ok(v) => args.push(v),
+                Err(e) => return self.with_help(&at.index(i), "a value", e.to_string()),
+            }
+        }
+        Some((name, args.into()))
+    }
+
+    /// `[FACT…]`.
+    pub fn facts(&mut self, json: &serde_json::Value, at: &JsonPath) -> Option<Vec<Fact>> {
+        let Some(items) = json.as_array() else { return self.expect(at, "an array of facts") };
+        let facts: Vec<Option<Fact>> = items
+            .iter()
+            .enumerate()
+            .map(|(i, f)| self.task(f, &at.index(i)).map(|(pred, args)| Fact { pred, args }))
+            .collect();
+        facts.into_iter().collect()
+    }
+}
+
+/// Reads the JSON forms of a document (errors without spans: no text to point into).
+pub fn from_json(json: &serde_json::Value, domain: &Domain) -> Result<Observations, Vec<ObservationError>> {
+    read(json, domain, &Locator::none())
+}
+
+/// Reads the JSON forms, locating errors in the text.
+pub(super) fn read(
+    json: &serde_json::Value,
+    domain: &Domain,
+    locator: &Locator<'_>,
+) -> Result<Observations, Vec<ObservationError>> {
+    let mut shapes = Shapes::new(locator, SCHEMA_HELP);
+    let root = JsonPath::root();
+    let read = parts(json, &mut shapes, &root);
+    match read {
+        Some(parts) if shapes.errors.is_empty() => match parts {
+            Parts::Actions(init, actions) => replay(domain, &init, actions),
+            Parts::Steps(steps) => with_states(domain, steps),
+        },
+        _ => Err(shapes.errors),
+    }
+}
+
+enum Parts {
+    Actions(Vec<Fact>, Vec<Action>),
+    Steps(Vec<Step>),
+}
+
+fn parts(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, root: &JsonPath) -> Option<Parts> {
+    let Some(object) = json.as_object() else { return shapes.expect(root, "an object") };
+    for key in object.keys() {
+        if !["init", "actions", "steps"].contains(&key.as_str()) {
+            let help = match crate::suggest::closest(key, ["init", "actions", "steps"]) {
+                Some(s) => format!("did you mean `{s}`?"),
+                None => SCHEMA_HELP.to_string(),
+            };
+            shapes.with_help::<()>(&root.key(key), "one of the keys `init`, `actions`, `steps`", help);
+        }
+    }
+    match (object.get("actions"), object.get("steps")) {
+        (Some(actions), None) => {
+            let init = match object.get("init") {
+                Some(init) => shapes.facts(init, &root.key("init")),
+                None => Some(Vec::new()),
+            };
+            let at = root.key("actions");
+            let Some(items) = actions.as_array() else { return shapes.expect(&at, "an array of actions") };
+            let actions: Vec<Option<Action>> = items
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    let at = at.index(i);
+                    shapes.task(a, &at).map(|(n, args)| (n, args, shapes.span(&at)))
+                })
+                .collect();
+            Some(Parts::Actions(init?, actions.into_iter().collect::<Option<_>>()?))
+        }
+        (None, Some(steps)) => {
+            if object.contains_key("init") {
+                shapes.with_help::<()>(
+                    &root.key("init"),
+                    "no `init` beside `steps`",
+                    "each step gives its own state".into(),
+                );
+            }
+            let at = root.key("steps");
+            let Some(items) = steps.as_array() else { return shapes.expect(&at, "an array of steps") };
+            let steps: Vec<Option<Step>> =
+                items.iter().enumerate().map(|(i, s)| step(s, shapes, &at.index(i))).collect();
+            steps.into_iter().collect::<Option<_>>().map(Parts::Steps)
+        }
+        _ => shapes.expect(root, "exactly one of `actions` and `steps`"),
+    }
+}
+
+fn step(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> Option<Step> {
+    let Some(obj) = json.as_object() else { return shapes.expect(at, "an object with `state` and `action`") };
+    let state = match obj.get("state") {
+        Some(s) => shapes.facts(s, &at.key("state")),
+        None => shapes.expect(at, "a `state`"),
+    };
+    let action = match obj.get("action") {
+        Some(a) => {
+            let path = at.key("action");
+            shapes.task(a, &path).map(|(n, args)| (n, args, shapes.span(&path)))
+        }
+        None => shapes.expect(at, "an `action`"),
+    };
+    Some((state?, action?))
+}
