@@ -67,8 +67,20 @@ pub struct HookError(pub String);
 )]
 pub struct DuplicateHook(pub String);
 
-/// The Rust side of a hook.
-pub type HookFn = dyn Fn(&[Value]) -> Result<Value, HookError> + Send + Sync;
+/// The Rust side of a test hook.
+pub type TestFn = dyn Fn(&[Value]) -> Result<bool, HookError> + Send + Sync;
+
+/// The Rust side of a function hook.
+pub type FunctionFn = dyn Fn(&[Value]) -> Result<Value, HookError> + Send + Sync;
+
+/// What a hook runs: a test answers true or false, a function computes a value.
+#[derive(Clone)]
+pub enum Implementation {
+    /// A test.
+    Test(Arc<TestFn>),
+    /// A function.
+    Function(Arc<FunctionFn>),
+}
 
 /// A registered hook.
 pub struct Hook {
@@ -76,22 +88,26 @@ pub struct Hook {
     pub name: Symbol,
     /// Accepted argument counts.
     pub arity: Arity,
-    /// Test or function.
-    pub kind: HookKind,
     /// One line for `htnc hooks` and the README.
     pub doc: &'static str,
-    /// The function.
-    pub f: Arc<HookFn>,
+    /// What it runs.
+    pub f: Implementation,
+}
+
+impl Hook {
+    /// Test or function.
+    pub fn kind(&self) -> HookKind {
+        match self.f {
+            Implementation::Test(_) => HookKind::Test,
+            Implementation::Function(_) => HookKind::Function,
+        }
+    }
 }
 
 impl fmt::Debug for Hook {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "Hook({} /{} {:?})", self.name, self.arity, self.kind)
+        write!(f, "Hook({} /{} {:?})", self.name, self.arity, self.kind())
     }
-}
-
-fn test_fn(f: impl Fn(&[Value]) -> Result<bool, HookError> + Send + Sync + 'static) -> Arc<HookFn> {
-    Arc::new(move |args: &[Value]| f(args).map(Value::Bool))
 }
 
 /// The hooks a domain may call, by name.
@@ -124,7 +140,7 @@ impl Hooks {
         f: impl Fn(&[Value]) -> Result<bool, HookError> + Send + Sync + 'static,
     ) -> Result<&mut Self, DuplicateHook> {
         self.fresh(name)?;
-        Ok(self.put(name, arity, HookKind::Test, doc, test_fn(f)))
+        Ok(self.put(name, arity, doc, Implementation::Test(Arc::new(f))))
     }
 
     /// Registers a function hook (a term); a name already taken is refused.
@@ -136,7 +152,7 @@ impl Hooks {
         f: impl Fn(&[Value]) -> Result<Value, HookError> + Send + Sync + 'static,
     ) -> Result<&mut Self, DuplicateHook> {
         self.fresh(name)?;
-        Ok(self.put(name, arity, HookKind::Function, doc, Arc::new(f)))
+        Ok(self.put(name, arity, doc, Implementation::Function(Arc::new(f))))
     }
 
     /// Registers a test hook, replacing any hook of that name.
@@ -147,7 +163,7 @@ impl Hooks {
         doc: &'static str,
         f: impl Fn(&[Value]) -> Result<bool, HookError> + Send + Sync + 'static,
     ) -> &mut Self {
-        self.put(name, arity, HookKind::Test, doc, test_fn(f))
+        self.put(name, arity, doc, Implementation::Test(Arc::new(f)))
     }
 
     /// Registers a function hook, replacing any hook of that name.
@@ -158,7 +174,7 @@ impl Hooks {
         doc: &'static str,
         f: impl Fn(&[Value]) -> Result<Value, HookError> + Send + Sync + 'static,
     ) -> &mut Self {
-        self.put(name, arity, HookKind::Function, doc, Arc::new(f))
+        self.put(name, arity, doc, Implementation::Function(Arc::new(f)))
     }
 
     /// Refuses a name that is taken.
@@ -170,9 +186,9 @@ impl Hooks {
         }
     }
 
-    fn put(&mut self, name: &str, arity: Arity, kind: HookKind, doc: &'static str, f: Arc<HookFn>) -> &mut Self {
+    fn put(&mut self, name: &str, arity: Arity, doc: &'static str, f: Implementation) -> &mut Self {
         let name = Symbol::intern(&crate::source::canonical(name));
-        self.by_name.insert(name, Arc::new(Hook { name, arity, kind, doc, f }));
+        self.by_name.insert(name, Arc::new(Hook { name, arity, doc, f }));
         self
     }
 

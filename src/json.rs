@@ -12,6 +12,16 @@ use jsonc_parser::common::Ranged;
 
 use crate::source::Span;
 
+/// serde_json's message without the position it appends (" at line L column C"), for
+/// diagnostics that show the position themselves.
+pub fn message(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    match text.rfind(" at line ") {
+        Some(i) if e.line() > 0 => text[..i].to_string(),
+        _ => text,
+    }
+}
+
 /// A path from a document's root to one of its values.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct JsonPath(Vec<Step>);

@@ -128,12 +128,12 @@ fn fold(term: &ast::Term, what: &'static str, hooks: &Hooks, errors: &mut Vec<Ch
         });
         return None;
     }
-    if hook.kind != HookKind::Function {
-        errors.push(hook_kind(&call.hook.text, hook.kind, call.span));
+    let crate::hooks::Implementation::Function(f) = &hook.f else {
+        errors.push(hook_kind(&call.hook.text, hook.kind(), call.span));
         return None;
-    }
+    };
     let args = ground_args(&call.args, what, hooks, errors)?;
-    match (hook.f)(&args) {
+    match f(&args) {
         Ok(v) if !v.is_finite() => {
             let message = format!("returned a value with a number that is not finite ({v})");
             errors.push(CheckError::ConstantHookFailed { hook: call.hook.text.clone(), span: call.span, message });
@@ -369,8 +369,8 @@ impl<'a> Lowerer<'a> {
             });
             return None;
         }
-        if hook.kind != kind {
-            self.errors.push(hook_kind(&name.text, hook.kind, span));
+        if hook.kind() != kind {
+            self.errors.push(hook_kind(&name.text, hook.kind(), span));
             return None;
         }
         if let Some(&id) = self.hook_ids.get(&sym) {
@@ -491,7 +491,7 @@ impl<'a> Lowerer<'a> {
                 let name = Symbol::intern(&atom.name.text);
                 // Function hooks compute values (terms); a literal is a hook call only for a test
                 // hook, so a domain may keep a predicate named like a function (`distance`).
-                if self.hooks.get(name).is_some_and(|h| h.kind == HookKind::Test) {
+                if self.hooks.get(name).is_some_and(|h| h.kind() == HookKind::Test) {
                     self.hook_literals.push((name, atom.span));
                     return self.test(&atom.name, &atom.args, atom.span, scope);
                 }

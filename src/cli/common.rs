@@ -81,7 +81,7 @@ pub fn read_observations(loaded: &Loaded, d: &CompiledDomain, path: &Path) -> Re
                 match e {
                     // A condition failed: its span is in the domain, not the observations.
                     ObservationError::Eval { step, source: cause } => {
-                        eprintln!("error: while replaying action {step} of {}:", source.name);
+                        eprintln!("htnc::observations::eval: while replaying action {step} of {}:", source.name);
                         eprint!("{}", render(cause, &loaded.sources[d.source], style()));
                     }
                     other => eprint!("{}", render(other, &source, style())),

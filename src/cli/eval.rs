@@ -55,20 +55,22 @@ impl Eval {
         let Some(d) = loaded.domains.first() else {
             return Err(CliError::Usage(format!("{} holds no domain", self.domain.display())));
         };
-        let corpus_error = |e: eval::CorpusError| {
-            eprint!("{}", render(&e, &htnc::Source::new("", ""), common::style()));
+        let corpus_error = |errors: &[eval::CorpusError]| {
+            for e in errors {
+                eprint!("{}", render(e, &htnc::Source::new("", ""), common::style()));
+            }
             ExitCode::from(1)
         };
         let common_state = match &self.common_state {
             Some(p) => match eval::read_facts(p) {
                 Ok(f) => f,
-                Err(e) => return Ok(corpus_error(e)),
+                Err(e) => return Ok(corpus_error(std::slice::from_ref(&e))),
             },
             None => Vec::new(),
         };
         let sessions = match eval::read_corpus(&self.corpus, self.limit) {
             Ok(s) => s,
-            Err(e) => return Ok(corpus_error(e)),
+            Err(errors) => return Ok(corpus_error(&errors)),
         };
         let bar = if std::io::stderr().is_terminal() {
             indicatif::ProgressBar::new(sessions.len() as u64)

@@ -27,6 +27,9 @@ pub struct Explain {
     /// List at most this many covers.
     #[arg(long, default_value_t = 1000)]
     max_covers: usize,
+    /// Refuse to build a table of singleton sub-covers larger than this (a memory guard).
+    #[arg(long, value_name = "N", default_value_t = htnc::explain::Options::default().max_nodes)]
+    max_nodes: usize,
     /// Stop after this many seconds and report what was found.
     #[arg(long, value_name = "S", value_parser = common::seconds)]
     timeout: Option<Duration>,
@@ -43,7 +46,7 @@ impl Explain {
             parsimony: self.parsimony,
             max_covers: self.max_covers,
             timeout: self.timeout,
-            ..Options::default()
+            max_nodes: self.max_nodes,
         };
         let explanation = match explain::explain(&d.domain, &d.causes, &obs, &options) {
             Ok(e) => e,

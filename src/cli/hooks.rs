@@ -14,7 +14,7 @@ pub struct HooksCmd {}
 impl HooksCmd {
     pub fn run(self) -> Result<ExitCode, CliError> {
         for hook in Hooks::builtin().iter() {
-            let kind = match hook.kind {
+            let kind = match hook.kind() {
                 HookKind::Test => "test",
                 HookKind::Function => "function",
             };

@@ -188,6 +188,8 @@ pub fn explain(
     };
     let (table, why) = table::build(&cx, table::Budget { deadline, max_nodes: options.max_nodes });
     explanation.table = table;
+    // Checked between the phases too: a small input never reaches a phase's own checks.
+    let why = why.or_else(|| deadline.passed().then_some(table::Interrupted::TimedOut));
     if let Some(why) = why {
         interrupted(&mut explanation, why)?;
         explanation.elapsed = started.elapsed();

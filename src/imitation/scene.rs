@@ -235,7 +235,7 @@ impl Scene {
     pub fn from_json(text: &str) -> Result<Scene, Vec<ImitationError>> {
         let mut scene: Scene = serde_json::from_str(text).map_err(|e| {
             let at = crate::explain::observations::offset_of(text, e.line(), e.column());
-            vec![ImitationError::SceneJson { message: e.to_string(), span: Span::new(at, at) }]
+            vec![ImitationError::SceneJson { message: crate::json::message(&e), span: Span::new(at, at) }]
         })?;
         for o in &mut scene.objects {
             o.id = canonical(&o.id);

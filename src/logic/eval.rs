@@ -10,6 +10,7 @@ use smallvec::SmallVec;
 use super::EvalError;
 use super::env::Env;
 use super::state::State;
+use crate::hooks::Implementation;
 use crate::ir::{Atom, Axiom, Cond, Domain, HookCall, Term, Value};
 
 /// Axiom calls nested deeper than this are taken to be an infinite recursion.
@@ -141,29 +142,49 @@ impl<'a> Evaluator<'a> {
         })
     }
 
-    /// Calls a hook on the values of its arguments.
-    pub fn call(&self, env: &Env, call: &HookCall, base: usize) -> Result<Value, EvalError> {
-        let hook = &self.domain.hooks[call.hook.index()];
+    /// The values of a hook call's arguments, all of which must be bound.
+    fn arguments(&self, env: &Env, call: &HookCall, base: usize) -> Result<SmallVec<[Value; 4]>, EvalError> {
         let mut args: SmallVec<[Value; 4]> = SmallVec::with_capacity(call.args.len());
         for a in call.args.iter() {
             match self.resolve(env, a, base)? {
                 Resolved::Val(v) => args.push(v),
                 Resolved::Var(_) => {
-                    return Err(EvalError::UnboundHookArgument { hook: hook.name.to_string(), span: call.span });
+                    let hook = self.domain.hooks[call.hook.index()].name.to_string();
+                    return Err(EvalError::UnboundHookArgument { hook, span: call.span });
                 }
             }
         }
-        match (hook.f)(&args) {
-            Ok(v) if !v.is_finite() => Err(EvalError::Hook {
-                hook: hook.name.to_string(),
-                span: call.span,
-                args: render(&args),
-                message: format!("returned a value with a number that is not finite ({v})"),
-            }),
-            Ok(v) => Ok(v),
-            Err(e) => {
-                Err(EvalError::Hook { hook: hook.name.to_string(), span: call.span, args: render(&args), message: e.0 })
+        Ok(args)
+    }
+
+    fn hook_error(&self, call: &HookCall, args: &[Value], message: String) -> EvalError {
+        let hook = self.domain.hooks[call.hook.index()].name.to_string();
+        EvalError::Hook { hook, span: call.span, args: render(args), message }
+    }
+
+    /// Calls a hook on the values of its arguments (a test's answer is a boolean value).
+    pub fn call(&self, env: &Env, call: &HookCall, base: usize) -> Result<Value, EvalError> {
+        let args = self.arguments(env, call, base)?;
+        let result = match &self.domain.hooks[call.hook.index()].f {
+            Implementation::Function(f) => f(&args),
+            Implementation::Test(t) => t(&args).map(Value::Bool),
+        };
+        match result {
+            Ok(v) if !v.is_finite() => {
+                Err(self.hook_error(call, &args, format!("returned a value with a number that is not finite ({v})")))
             }
+            Ok(v) => Ok(v),
+            Err(e) => Err(self.hook_error(call, &args, e.0)),
+        }
+    }
+
+    /// Runs a test hook.
+    fn test(&self, env: &Env, call: &HookCall, base: usize) -> Result<bool, EvalError> {
+        let args = self.arguments(env, call, base)?;
+        match &self.domain.hooks[call.hook.index()].f {
+            Implementation::Test(t) => t(&args).map_err(|e| self.hook_error(call, &args, e.0)),
+            // The checker only compiles test hooks as conditions.
+            Implementation::Function(_) => Err(self.hook_error(call, &args, "is a function, not a test".to_string())),
         }
     }
 
@@ -250,13 +271,9 @@ impl<'a> Evaluator<'a> {
                     ControlFlow::Continue(())
                 }
             }
-            Cond::Test(call) => match self.call(env, call, base) {
-                Ok(Value::Bool(true)) => k(env),
-                Ok(Value::Bool(false)) => ControlFlow::Continue(()),
-                Ok(other) => {
-                    let hook = self.domain.hooks[call.hook.index()].name.to_string();
-                    Stop::fail(EvalError::NotBoolean { hook, span: call.span, value: other.to_string() })
-                }
+            Cond::Test(call) => match self.test(env, call, base) {
+                Ok(true) => k(env),
+                Ok(false) => ControlFlow::Continue(()),
                 Err(e) => Stop::fail(e),
             },
         }

@@ -35,21 +35,6 @@ pub enum EvalError {
         /// The hook's explanation.
         message: String,
     },
-    /// A test hook returned something other than true or false.
-    #[error("hook `{hook}` is used as a test but returned `{value}`")]
-    #[diagnostic(
-        code(htnc::eval::not_boolean),
-        help("use it as a term, e.g. `(assign ?x ({hook} …))`, or compare its result")
-    )]
-    NotBoolean {
-        /// The hook.
-        hook: String,
-        /// The call site.
-        #[label("used as a test here")]
-        span: Span,
-        /// What it returned.
-        value: String,
-    },
     /// A hook called while one of its arguments was unbound.
     #[error("hook `{hook}` was called with an unbound argument")]
     #[diagnostic(

@@ -144,6 +144,11 @@ fn convert(pair: pest::iterators::Pair<'_, Rule>, errors: &mut Vec<SyntaxError>)
             let looks_float = text.contains(['.', 'e', 'E']);
             match (looks_float, text.parse::<i64>()) {
                 (false, Ok(i)) => SexpKind::Int(i),
+                // An integer that does not fit is refused, not silently rounded to a float.
+                (false, Err(_)) => {
+                    errors.push(SyntaxError::BadNumber { span });
+                    return None;
+                }
                 _ => match text.parse::<f64>() {
                     Ok(f) if f.is_finite() => SexpKind::Float(f),
                     _ => {

@@ -2,7 +2,7 @@
 //! `{"steps": [{"state": [FACT…], "action": [NAME, ARG…]}, …]}`. Every shape error of the
 //! document is collected, each with its JSON path and, when the text is known, its span.
 
-use super::{Action, ObservationError, Observations, Step, replay, with_states};
+use super::{Action, ObservationError, Observations, replay, with_states};
 use crate::ir::{Domain, Fact, Symbol, Value};
 use crate::json::{JsonPath, Locator};
 use crate::source::canonical;
@@ -94,18 +94,32 @@ pub(super) fn read(
     let mut shapes = Shapes::new(locator, SCHEMA_HELP);
     let root = JsonPath::root();
     let read = parts(json, &mut shapes, &root);
+    let mut errors = shapes.errors;
     match read {
-        Some(parts) if shapes.errors.is_empty() => match parts {
-            Parts::Actions(init, actions) => replay(domain, &init, actions),
-            Parts::Steps(steps) => with_states(domain, steps),
-        },
-        _ => Err(shapes.errors),
+        Some(Parts { init: Some(init), actions, states: None }) if errors.is_empty() => {
+            replay(domain, &init, actions.into_iter().flatten().collect())
+        }
+        Some(Parts { actions, states: Some(states), .. }) if errors.is_empty() => {
+            with_states(domain, states.into_iter().flatten().zip(actions.into_iter().flatten()).collect())
+        }
+        parts => {
+            // The actions that could be read are still checked against the domain.
+            let read: Vec<Option<Action>> = parts.map(|p| p.actions).unwrap_or_default();
+            let read = read.iter().enumerate().filter_map(|(i, a)| a.as_ref().map(|a| (i, a)));
+            if let Err(unknown) = super::resolve_all(domain, read) {
+                errors.extend(unknown);
+            }
+            errors.sort_by_key(|e| miette::Diagnostic::labels(e).and_then(|mut l| l.next()).map(|l| l.offset()));
+            Err(errors)
+        }
     }
 }
 
-enum Parts {
-    Actions(Vec<Fact>, Vec<Action>),
-    Steps(Vec<Step>),
+/// What could be read: the initial state (or the state of each step) and the actions.
+struct Parts {
+    init: Option<Vec<Fact>>,
+    actions: Vec<Option<Action>>,
+    states: Option<Vec<Option<Vec<Fact>>>>,
 }
 
 fn parts(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, root: &JsonPath) -> Option<Parts> {
@@ -135,7 +149,7 @@ fn parts(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, root: &JsonPath)
                     shapes.task(a, &at).map(|(n, args)| (n, args, shapes.span(&at)))
                 })
                 .collect();
-            Some(Parts::Actions(init?, actions.into_iter().collect::<Option<_>>()?))
+            Some(Parts { init, actions, states: None })
         }
         (None, Some(steps)) => {
             if object.contains_key("init") {
@@ -147,16 +161,17 @@ fn parts(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, root: &JsonPath)
             }
             let at = root.key("steps");
             let Some(items) = steps.as_array() else { return shapes.expect(&at, "an array of steps") };
-            let steps: Vec<Option<Step>> =
-                items.iter().enumerate().map(|(i, s)| step(s, shapes, &at.index(i))).collect();
-            steps.into_iter().collect::<Option<_>>().map(Parts::Steps)
+            let (states, actions) = items.iter().enumerate().map(|(i, s)| step(s, shapes, &at.index(i))).unzip();
+            Some(Parts { init: None, actions, states: Some(states) })
         }
         _ => shapes.expect(root, "exactly one of `actions` and `steps`"),
     }
 }
 
-fn step(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> Option<Step> {
-    let Some(obj) = json.as_object() else { return shapes.expect(at, "an object with `state` and `action`") };
+fn step(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> (Option<Vec<Fact>>, Option<Action>) {
+    let Some(obj) = json.as_object() else {
+        return (shapes.expect(at, "an object with `state` and `action`"), None);
+    };
     let state = match obj.get("state") {
         Some(s) => shapes.facts(s, &at.key("state")),
         None => shapes.expect(at, "a `state`"),
@@ -168,5 +183,5 @@ fn step(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) ->
         }
         None => shapes.expect(at, "an `action`"),
     };
-    Some((state?, action?))
+    (state, action)
 }

@@ -143,7 +143,7 @@ pub fn read(source: &Source, domain: &Domain) -> Result<Observations, Vec<Observ
     }
     let json: serde_json::Value = serde_json::from_str(&source.text).map_err(|e| {
         let at = offset_of(&source.text, e.line(), e.column());
-        vec![ObservationError::Json { message: e.to_string(), span: Span::new(at, at) }]
+        vec![ObservationError::Json { message: crate::json::message(&e), span: Span::new(at, at) }]
     })?;
     let locator = crate::json::Locator::new(&source.text);
     if super::smile::is_smile(&json) {
@@ -199,13 +199,12 @@ fn resolve(
     Ok((GroundTask { task, args: args.clone() }, op))
 }
 
-/// Every action resolved, or every one that cannot be.
+/// Every action (with its position) resolved, or every one that cannot be.
 fn resolve_all<'a>(
     domain: &Domain,
-    actions: impl Iterator<Item = &'a Action>,
+    actions: impl Iterator<Item = (usize, &'a Action)>,
 ) -> Result<Vec<(GroundTask, OperatorId)>, Vec<ObservationError>> {
-    let (ok, errors): (Vec<_>, Vec<_>) =
-        actions.enumerate().map(|(i, a)| resolve(domain, i, a)).partition(Result::is_ok);
+    let (ok, errors): (Vec<_>, Vec<_>) = actions.map(|(i, a)| resolve(domain, i, a)).partition(Result::is_ok);
     if errors.is_empty() {
         Ok(ok.into_iter().flatten().collect())
     } else {
@@ -215,7 +214,7 @@ fn resolve_all<'a>(
 
 /// Computes the states by applying each action's operator from `init`.
 pub fn replay(domain: &Domain, init: &[Fact], actions: Vec<Action>) -> Result<Observations, Vec<ObservationError>> {
-    let resolved = resolve_all(domain, actions.iter())?;
+    let resolved = resolve_all(domain, actions.iter().enumerate())?;
     let mut states = Vec::with_capacity(actions.len() + 1);
     let mut state = State::from_facts(domain, init);
     let mut tasks = Vec::with_capacity(actions.len());
@@ -269,7 +268,7 @@ fn failing_literal(domain: &Domain, state: &State, op: OperatorId, args: &[Value
 /// Uses the given state of each step; the state after the last action is that action's
 /// result when its operator applies, else the last given state.
 pub fn with_states(domain: &Domain, steps: Vec<Step>) -> Result<Observations, Vec<ObservationError>> {
-    let resolved = resolve_all(domain, steps.iter().map(|(_, action)| action))?;
+    let resolved = resolve_all(domain, steps.iter().map(|(_, action)| action).enumerate())?;
     let mut states: Vec<State> = steps.iter().map(|(facts, _)| State::from_facts(domain, facts)).collect();
     let last = match (resolved.last(), states.last()) {
         (Some((task, op)), Some(state)) => {
