@@ -20,7 +20,9 @@ pub fn corpus(sub: &str, skipped: &str) -> Option<PathBuf> {
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("NOTICE: corpus folder {} not found (set HTNC_CORPORA); skipping {skipped}", dir.display());
+        let notice =
+            format!("NOTICE: corpus folder {} not found (set HTNC_CORPORA); skipping {skipped}\n", dir.display());
+        let _ = std::io::Write::write_all(&mut std::io::stderr(), notice.as_bytes());
         None
     }
 }

@@ -75,11 +75,13 @@ pub fn may_be_unknown(domain: &Domain) -> Vec<Vec<bool>> {
                 let mut fixed = binds(&branch.pre);
                 fixed.extend(fixed_by_children(branch, &unknown));
                 for (i, t) in method.head.iter().enumerate() {
-                    if let Term::Var(v) = t {
-                        if !fixed.contains(v) && method.vars.is_ignorable(*v) && !unknown[method.task.index()][i] {
-                            unknown[method.task.index()][i] = true;
-                            changed = true;
-                        }
+                    if let Term::Var(v) = t
+                        && !fixed.contains(v)
+                        && method.vars.is_ignorable(*v)
+                        && !unknown[method.task.index()][i]
+                    {
+                        unknown[method.task.index()][i] = true;
+                        changed = true;
                     }
                 }
             }
@@ -95,10 +97,10 @@ fn fixed_by_children(branch: &Branch, unknown: &[Vec<bool>]) -> Vec<VarId> {
     let mut fixed = Vec::new();
     for child in branch.subtasks.tasks() {
         for (j, a) in child.args.iter().enumerate() {
-            if let Term::Var(v) = a {
-                if !unknown[child.task.index()][j] {
-                    fixed.push(*v);
-                }
+            if let Term::Var(v) = a
+                && !unknown[child.task.index()][j]
+            {
+                fixed.push(*v);
             }
         }
     }

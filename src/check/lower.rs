@@ -387,15 +387,15 @@ impl<'a> Lowerer<'a> {
         Some(match t {
             ast::Term::Var(n) => {
                 let v = scope.var(n);
-                if let Some(context) = need_bound {
-                    if !scope.is_bound(v) {
-                        self.errors.push(CheckError::UnboundVariable {
+                if let Some(context) = need_bound
+                    && !scope.is_bound(v)
+                {
+                    self.errors.push(CheckError::UnboundVariable {
                             name: n.text.clone(),
                             span: n.span,
                             context: context.to_string(),
                             help: format!("bind `?{}` in the precondition, e.g. with a literal `(PREDICATE ?{} …)` or `(assign ?{} …)`", n.text, n.text, n.text),
                         });
-                    }
                 }
                 Term::Var(v)
             }
@@ -567,10 +567,10 @@ impl<'a> Lowerer<'a> {
             return;
         };
         let id = ir::OperatorId(self.operators.len() as u32);
-        if let TaskKind::Primitive(slot) = &mut self.tasks[task.index()].kind {
-            if slot.0 == u32::MAX {
-                *slot = id;
-            }
+        if let TaskKind::Primitive(slot) = &mut self.tasks[task.index()].kind
+            && slot.0 == u32::MAX
+        {
+            *slot = id;
         }
         self.operators.push(ir::Operator { task, head, vars: scope.vars, pre, delete, add, cost, span: op.span });
     }

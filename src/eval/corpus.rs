@@ -152,9 +152,15 @@ pub fn read_facts(path: &std::path::Path) -> Result<Vec<Fact>, CorpusError> {
 pub fn read_corpus(path: &std::path::Path, limit: Option<usize>) -> Result<Vec<Session>, Vec<CorpusError>> {
     let p = path.display().to_string();
     let file = std::fs::File::open(path).map_err(|source| vec![CorpusError::Io { path: p.clone(), source }])?;
+    parse_corpus(std::io::BufReader::new(file), &p, limit)
+}
+
+/// Reads up to `limit` sessions of JSON lines from a reader; `name` names it in errors.
+pub fn parse_corpus(reader: impl BufRead, name: &str, limit: Option<usize>) -> Result<Vec<Session>, Vec<CorpusError>> {
+    let p = name.to_string();
     let mut sessions = Vec::new();
     let mut errors = Vec::new();
-    for (i, line) in std::io::BufReader::new(file).lines().enumerate() {
+    for (i, line) in reader.lines().enumerate() {
         if limit.is_some_and(|l| sessions.len() + errors.len() >= l) {
             break;
         }

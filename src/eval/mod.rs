@@ -9,7 +9,7 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-pub use corpus::{CorpusError, Session, TrueTree, read_corpus, read_facts};
+pub use corpus::{CorpusError, Session, TrueTree, parse_corpus, read_corpus, read_facts};
 pub use report::{Histogram, Report, TimeStats, peak_memory};
 pub use truth::Missed;
 

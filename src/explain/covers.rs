@@ -310,7 +310,7 @@ impl Solver<'_, '_> {
             return Ok((id, false));
         }
         self.ticks += 1;
-        if self.ticks % 256 == 0 && self.deadline.passed() {
+        if self.ticks.is_multiple_of(256) && self.deadline.passed() {
             return Err(Interrupted::TimedOut);
         }
         let id = self.graph.states.len() as u32;

@@ -260,7 +260,7 @@ impl Builder<'_, '_> {
             return Ok(());
         }
         self.ticks += 1;
-        if self.ticks % 1024 == 0 && self.budget.deadline.passed() {
+        if self.ticks.is_multiple_of(1024) && self.budget.deadline.passed() {
             return Err(Interrupted::TimedOut);
         }
         // The nodes at `p` do not change while span `[j, k)` is built, except at `p == j`, where

@@ -199,10 +199,10 @@ impl<'a> Evaluator<'a> {
             }
             Cond::Not(inner) => {
                 // `(not (equal a b))` on two known values is a comparison: no trail, no closure.
-                if let Cond::Equal(a, b) = inner.as_ref() {
-                    if let Some(same) = self.known_equal(env, a, b, base) {
-                        return if same { ControlFlow::Continue(()) } else { k(env) };
-                    }
+                if let Cond::Equal(a, b) = inner.as_ref()
+                    && let Some(same) = self.known_equal(env, a, b, base)
+                {
+                    return if same { ControlFlow::Continue(()) } else { k(env) };
                 }
                 let mark = env.mark();
                 let flow = self.cond(env, inner, base, depth, &mut |_| ControlFlow::Break(Stop::Done));

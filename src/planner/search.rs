@@ -96,7 +96,7 @@ impl<'d> Search<'d> {
         let mut forward = true;
         loop {
             self.steps += 1;
-            if self.steps % 256 == 0 && self.deadline.passed() {
+            if self.steps.is_multiple_of(256) && self.deadline.passed() {
                 return Err(Halt::TimedOut);
             }
             if forward {

@@ -68,14 +68,18 @@ pub fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-/// The folder of the shared corpora, or `None` with a printed notice (tests then skip).
+/// The folder of the shared corpora, or `None` with a notice (tests then skip). The notice
+/// is written to the process's stderr directly: libtest captures `eprintln!` of a passing
+/// test, and a skip must be seen.
 pub fn corpora(sub: &str) -> Option<PathBuf> {
+    use std::io::Write;
     let base = std::env::var_os("HTNC_CORPORA").map(PathBuf::from).unwrap_or_else(|| root().join("../shared/corpora"));
     let dir = base.join(sub);
     if dir.is_dir() {
         Some(dir)
     } else {
-        eprintln!("NOTICE: skipping: corpus folder {} not found (set HTNC_CORPORA)", dir.display());
+        let notice = format!("NOTICE: skipping: corpus folder {} not found (set HTNC_CORPORA)\n", dir.display());
+        let _ = std::io::stderr().write_all(notice.as_bytes());
         None
     }
 }

@@ -1,0 +1,144 @@
+//! What each fuzz target does with one input, shared with the stable test suite
+//! (`tests/fuzz_regressions.rs` runs every saved crash through the same functions). Each
+//! function may return errors; it must never panic, hang or overflow.
+
+use htnc::diagnostics::{Style, render};
+use htnc::explain::{Options, Parsimony};
+use htnc::{Hooks, Source};
+
+const BLOCKS: &str = include_str!("../domains/blocks.htn");
+const BAXTER: &str = include_str!("../domains/baxter.htn");
+const TOY: &str = include_str!("../domains/toy.htn");
+
+/// A `.htn` text: read, check, compile both tables, render every diagnostic.
+pub fn read_htn(text: &str) {
+    let loaded = htnc::load(vec![Source::new("input.htn", text)], &Hooks::builtin());
+    for (i, d) in &loaded.diagnostics {
+        let _ = render(d, &loaded.sources[*i], Style::PLAIN);
+        let _ = htnc::diagnostics::to_json(d, &loaded.sources[*i]);
+    }
+    for d in &loaded.domains {
+        let _ = htnc::output::tables::planner_json(&d.domain);
+        let _ = htnc::output::tables::causes_text(&d.domain, &d.causes);
+    }
+}
+
+fn domain(text: &str) -> htnc::CompiledDomain {
+    let loaded = htnc::load(vec![Source::new("domain.htn", text)], &Hooks::builtin());
+    loaded.domains.into_iter().next().expect("a bundled domain compiles")
+}
+
+/// An observation file in any of its forms (JSON, SMILE, s-expressions), against the blocks and
+/// the Baxter domains; what reads is explained with a short time limit.
+pub fn observations(text: &str) {
+    let source = Source::new("observations.json", text);
+    for d in [domain(BLOCKS), domain(BAXTER)] {
+        match htnc::explain::observations::read(&source, &d.domain) {
+            Ok(obs) => {
+                let options = Options {
+                    parsimony: Parsimony::MinCardinality,
+                    max_covers: 4,
+                    timeout: Some(std::time::Duration::from_millis(100)),
+                    max_nodes: 20_000,
+                };
+                let _ = htnc::explain::explain(&d.domain, &d.causes, &obs, &options);
+            }
+            Err(errors) => {
+                for e in &errors {
+                    let _ = render(e, &source, Style::PLAIN);
+                }
+            }
+        }
+    }
+}
+
+/// A scene: read, validated, turned into facts and world poses, matched to itself, and used as
+/// the template of a generated scene.
+pub fn scene(text: &str) {
+    match htnc::imitation::Scene::from_json(text) {
+        Ok(scene) => {
+            let facts = scene.facts();
+            let _ = htnc::imitation::scene::world_poses(&facts);
+            let ids = scene.objects.iter().map(|o| o.id.clone()).collect();
+            let _ = htnc::imitation::match_scenes(&scene, &scene, &ids);
+            let _ = htnc::imitation::generate::new_scene(&scene, 7).to_json();
+        }
+        Err(errors) => {
+            let source = Source::new("scene.json", text);
+            for e in &errors {
+                let _ = render(e, &source, Style::PLAIN);
+            }
+        }
+    }
+}
+
+/// A corpus of JSON lines: read, and its sessions scored against the toy domain.
+pub fn corpus(text: &str) {
+    let d = domain(TOY);
+    if let Ok(sessions) = htnc::eval::parse_corpus(text.as_bytes(), "corpus.jsonl", Some(8)) {
+        let options = htnc::eval::EvalOptions { timeout: Some(std::time::Duration::from_millis(50)), jobs: 1 };
+        let outcomes = htnc::eval::evaluate(&d.domain, &d.causes, &[], &sessions, &options, &|| {});
+        let _ = htnc::eval::Report::new(&outcomes, 0.0, None).text();
+    }
+}
+
+/// A small domain described by bytes, compiled from its text, and a sequence of its actions
+/// explained: every count must agree with the covers enumerated.
+pub fn compile_explain(spec: &Spec) {
+    let text = spec.domain();
+    let loaded = htnc::load(vec![Source::new("generated.htn", text.as_str())], &Hooks::builtin());
+    let Some(d) = loaded.domains.first() else { return };
+    let actions: Vec<serde_json::Value> = spec
+        .observed
+        .iter()
+        .map(|&a| serde_json::json!([format!("!p{}", usize::from(a) % spec.primitives())]))
+        .collect();
+    let source = Source::new("obs.json", serde_json::json!({ "actions": actions }).to_string());
+    let Ok(obs) = htnc::explain::observations::read(&source, &d.domain) else { return };
+    let options = Options {
+        parsimony: Parsimony::TopLevel,
+        max_covers: 10_000,
+        timeout: Some(std::time::Duration::from_millis(200)),
+        max_nodes: 50_000,
+    };
+    let Ok(e) = htnc::explain::explain(&d.domain, &d.causes, &obs, &options) else { return };
+    if e.status == htnc::explain::Status::Complete {
+        let counted = e.counts.top_level.as_ref().map(ToString::to_string);
+        assert_eq!(counted, Some(e.covers.len().to_string()), "the count is the number of covers listed");
+    }
+}
+
+/// A random small domain: primitives `!p0…`, compound tasks `c0…`, each method a child list.
+#[derive(Debug, arbitrary::Arbitrary)]
+pub struct Spec {
+    primitives: u8,
+    methods: Vec<(u8, Vec<u8>)>,
+    observed: Vec<u8>,
+}
+
+impl Spec {
+    fn primitives(&self) -> usize {
+        usize::from(self.primitives % 4) + 1
+    }
+
+    /// The domain's text: children name a primitive (even byte) or a compound (odd byte).
+    pub fn domain(&self) -> String {
+        let compounds = self.methods.len().clamp(1, 5);
+        let mut items: Vec<String> = (0..self.primitives()).map(|p| format!("(:operator (!p{p}) () () ())")).collect();
+        for (task, children) in self.methods.iter().take(8) {
+            let kids: Vec<String> = children
+                .iter()
+                .take(4)
+                .map(|&c| {
+                    if c % 2 == 0 {
+                        format!("(!p{})", usize::from(c / 2) % self.primitives())
+                    } else {
+                        format!("(c{})", usize::from(c / 2) % compounds)
+                    }
+                })
+                .collect();
+            items.push(format!("(:method (c{}) () ({}))", usize::from(*task) % compounds, kids.join(" ")));
+        }
+        format!("(defdomain generated ({}))", items.join("\n"))
+    }
+}
