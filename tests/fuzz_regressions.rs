@@ -17,7 +17,7 @@ fn inputs(target: &str) -> Vec<(String, Vec<u8>)> {
     let mut out = Vec::new();
     let own = [format!("fuzz/regressions/{target}"), format!("fuzz/seeds/{target}")];
     for dir in own.iter().map(String::as_str).chain(shared.iter().copied()) {
-        let Ok(entries) = std::fs::read_dir(common::root().join(&dir)) else { continue };
+        let Ok(entries) = std::fs::read_dir(common::root().join(dir)) else { continue };
         for entry in entries {
             let path = entry.expect("entry").path();
             out.push((path.display().to_string(), std::fs::read(&path).expect("read")));
