@@ -146,3 +146,45 @@ fn a_recursion_that_only_deepens_ends_with_a_depth_limit() {
         assert!(run.stderr.contains("1000 cut by the depth limit"), "generate {name}: {}", run.stderr);
     }
 }
+
+#[test]
+fn every_order_of_a_large_unordered_group_is_searched() {
+    // Eight unordered steps that only work last to first: the plan is the last of the 8! orders
+    // in lexicographic order, beyond any cap on the orders tried.
+    let ops: String = (1..=8)
+        .map(|i| format!("(:operator (!s{i}) ((ready {i})) ((ready {i})) ((ready {})))", i - 1))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let steps: String = (1..=8).map(|i| format!("(!s{i})")).collect::<Vec<_>>().join(" ");
+    let text = format!("(defdomain d ({ops} (:method (all) () (:unordered {steps}))))\n(defproblem p d ((ready 8)) ((all)))");
+    let d = common::compile("unordered.htn", &text);
+    let loaded = htnc::load(vec![htnc::Source::new("unordered.htn", text.as_str())], &Hooks::builtin());
+    let p = &loaded.problems[0].problem;
+    let outcome = htnc::planner::plan(
+        &d.domain,
+        htnc::logic::State::from_facts(&d.domain, &p.facts),
+        &p.tasks,
+        &htnc::planner::Options::default(),
+    )
+    .expect("plan");
+    let plan = outcome.plans.first().expect("the reverse order is found");
+    let names: Vec<&str> = plan.actions.iter().map(|a| d.domain.tasks[a.task.index()].name.as_str()).collect();
+    assert_eq!(names, ["!s8", "!s7", "!s6", "!s5", "!s4", "!s3", "!s2", "!s1"]);
+}
+
+#[test]
+fn imitation_refuses_to_plan_an_unknown_argument() {
+    let d = common::compile("d.htn", "(defdomain d ((:operator (!a ?x) () () ()) (:method (m ?_x) () ((!a ?_x)))))");
+    let m = d.domain.task(htnc::ir::Symbol::intern("m")).expect("m");
+    let unknown = htnc::tree::Intention { task: m, args: smallvec::smallvec![None] };
+    assert!(matches!(
+        htnc::imitation::network(&d, &[unknown]),
+        Err(htnc::imitation::ImitationError::UnknownArgument { .. })
+    ));
+}
+
+#[test]
+fn a_relation_without_a_predicate_is_refused_when_read() {
+    let errors = htnc::imitation::Scene::from_json(r#"{"objects": [], "relations": [[1, 2]]}"#).expect_err("invalid");
+    assert!(errors[0].to_string().contains("predicate name first"), "{}", errors[0]);
+}
