@@ -9,6 +9,7 @@ use htnc::{Hooks, Source};
 const BLOCKS: &str = include_str!("../domains/blocks.htn");
 const BAXTER: &str = include_str!("../domains/baxter.htn");
 const TOY: &str = include_str!("../domains/toy.htn");
+const BAXTER_PROFILE: &str = include_str!("../domains/baxter.scene.json");
 
 /// A `.htn` text: read, check, compile both tables, render every diagnostic.
 pub fn read_htn(text: &str) {
@@ -52,16 +53,17 @@ pub fn observations(text: &str) {
     }
 }
 
-/// A scene: read, validated, turned into facts and world poses, matched to itself, and used as
-/// the template of a generated scene.
+/// A scene: read under the Baxter profile, validated, turned into facts and world poses,
+/// matched to itself, and used as the template of a generated scene.
 pub fn scene(text: &str) {
-    match htnc::imitation::Scene::from_json(text) {
+    let profile = htnc::imitation::Profile::from_json(BAXTER_PROFILE).expect("the bundled profile reads");
+    match htnc::imitation::Scene::from_json(text, &profile) {
         Ok(scene) => {
-            let facts = scene.facts();
-            let _ = htnc::imitation::scene::world_poses(&facts);
+            let facts = scene.facts(&profile);
+            let _ = htnc::imitation::scene::world_poses(&facts, "at");
             let ids = scene.objects.iter().map(|o| o.id.clone()).collect();
-            let _ = htnc::imitation::match_scenes(&scene, &scene, &ids);
-            let _ = htnc::imitation::generate::new_scene(&scene, 7).to_json();
+            let _ = htnc::imitation::match_scenes(&scene, &scene, &ids, &Default::default());
+            let _ = htnc::imitation::generate::new_scene(&scene, &profile, 7).to_json();
         }
         Err(errors) => {
             let source = Source::new("scene.json", text);

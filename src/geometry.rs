@@ -5,7 +5,7 @@ use std::sync::Arc;
 use nalgebra::{DMatrix, Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use crate::hooks::{Arity, DuplicateHook, HookError, Hooks};
-use crate::ir::{Symbol, Value};
+use crate::ir::Value;
 
 /// A value as a matrix: matrices as they are, a list of numbers as a column vector, a list of
 /// equally long lists as rows.
@@ -146,16 +146,6 @@ pub fn register(hooks: &mut Hooks) -> Result<(), DuplicateHook> {
         .function("rotation", Arity::exactly(1), "the rotation of a pose as a 3x3 matrix", |a| {
             let r = pose(&a[0])?.rotation.to_rotation_matrix();
             Ok(mat(DMatrix::from_iterator(3, 3, r.matrix().iter().copied())))
-        })?
-        .function(
-            "arm-name",
-            Arity::exactly(1),
-            "the name of a Baxter arm: 1 is `left`, 2 is `right`",
-            |a| match a[0].as_f64() {
-                Some(1.0) => Ok(Value::Sym(Symbol::intern("left"))),
-                Some(2.0) => Ok(Value::Sym(Symbol::intern("right"))),
-                _ => Err(HookError(format!("an arm is 1 (left) or 2 (right), not `{}`", a[0]))),
-            },
-        )?;
+        })?;
     Ok(())
 }

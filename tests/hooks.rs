@@ -77,13 +77,6 @@ fn poses_compose_and_invert() {
 }
 
 #[test]
-fn arm_names() {
-    assert_eq!(eval("(arm-name 1.0)"), Ok(Value::Sym(Symbol::intern("left"))));
-    assert_eq!(eval("(arm-name 2)"), Ok(Value::Sym(Symbol::intern("right"))));
-    assert!(eval("(arm-name 3)").unwrap_err().contains("1 (left) or 2 (right)"));
-}
-
-#[test]
 fn a_predicate_may_share_a_function_hooks_name() {
     // `distance` is a function hook, so a `(distance a b km)` literal is a fact, not a call.
     let src = "(defdomain t ((:operator (!fly ?a ?b) ((distance ?a ?b ?km) (< ?km 10)) () ())))";

@@ -7,6 +7,7 @@ use std::collections::HashMap;
 
 use htnc::CompiledDomain;
 use htnc::explain::{Observations, observations, smile};
+use htnc::imitation::Profile;
 use htnc::imitation::scene::{Places, Pose, world_poses};
 use htnc::imitation::{self, Imitation, Scene, demo, generate};
 use htnc::ir::{Fact, Symbol, Value};
@@ -31,8 +32,14 @@ fn read_demo(path: &std::path::Path, d: &CompiledDomain) -> Demo {
     let text = std::fs::read_to_string(path).expect("demo");
     let json: serde_json::Value = serde_json::from_str(&text).expect("JSON");
     let obs = smile::observations(&json, &d.domain).expect("observations");
-    let scene = demo::scene(&json).expect("demo scene");
+    let scene = demo::scene(&json, &profile()).expect("demo scene");
     Demo { json, obs, scene }
+}
+
+/// The Baxter domain's scene profile.
+fn profile() -> Profile {
+    Profile::from_json(&std::fs::read_to_string(common::root().join("domains/baxter.scene.json")).expect("profile"))
+        .expect("profile")
 }
 
 fn sym(s: &str) -> Value {
@@ -64,8 +71,8 @@ fn replay(d: &CompiledDomain, scene: &Scene, im: &Imitation) -> Vec<Vec<Fact>> {
     let plan = &im.outcome.plans[0];
     let actions =
         plan.actions.iter().map(|a| (d.domain.tasks[a.task.index()].name, a.args.clone(), None)).collect::<Vec<_>>();
-    let obs =
-        observations::replay(&d.domain, &scene.facts(), actions).unwrap_or_else(|e| panic!("invalid plan: {e:?}"));
+    let obs = observations::replay(&d.domain, &scene.facts(&profile()), actions)
+        .unwrap_or_else(|e| panic!("invalid plan: {e:?}"));
     obs.states.iter().map(|s| s.facts(&d.domain)).collect()
 }
 
@@ -108,17 +115,17 @@ struct Dock {
 fn dock(scene: &Scene) -> Dock {
     let led =
         scene.objects.iter().find(|o| o.attributes.get("colour").map(String::as_str) == Some("red")).expect("red LED");
-    let module = led.parent.clone().expect("the LED's module");
+    let module = led.part_of.clone().expect("the LED's module");
     let slot = scene
         .objects
         .iter()
-        .find(|o| o.parent.as_deref() == Some(&module) && o.kind == "DockSlot")
+        .find(|o| o.part_of.as_deref() == Some(&module) && o.kind == "DockSlot")
         .expect("the module's slot");
     let start: HashMap<String, String> = scene
         .objects
         .iter()
         .filter(|o| o.kind == "Cartridge")
-        .map(|o| (o.id.clone(), o.parent.clone().expect("a drive rests somewhere")))
+        .map(|o| (o.id.clone(), o.on.clone().expect("a drive rests somewhere")))
         .collect();
     let red_drive =
         start.iter().find(|(_, p)| **p == slot.id).map(|(d, _)| d.clone()).expect("the red module holds a drive");
@@ -164,7 +171,7 @@ fn letter_outcome(d: &CompiledDomain, im: &Imitation, last: &[Fact]) -> Result<(
         demo_at.push(Fact { pred: Symbol::intern("at"), args: a.clone().into() });
         moved.push(a[0].clone());
     }
-    let (demo_world, new_world) = (world_poses(&demo_at), world_poses(last));
+    let (demo_world, new_world) = (world_poses(&demo_at, "at"), world_poses(last, "at"));
     let image = |v: &Value| Symbol::intern(&im.matching.pairs[v.to_string().as_str()]);
     let Value::Sym(first) = &moved[0] else { panic!("a block id") };
     for b in &moved {
@@ -181,7 +188,7 @@ fn letter_outcome(d: &CompiledDomain, im: &Imitation, last: &[Fact]) -> Result<(
 }
 
 fn run(d: &CompiledDomain, demo: &Demo, scene: &Scene) -> Imitation {
-    imitation::imitate(d, &demo.obs, &demo.scene, scene, &planner::Options::default()).expect("imitate")
+    imitation::imitate(d, &demo.obs, &demo.scene, scene, &profile(), &planner::Options::default()).expect("imitate")
 }
 
 /// Checks one trial; returns its summary line.
@@ -215,7 +222,7 @@ fn imitation_succeeds_in_44_new_scenes() {
         let demo = load_demo(&dir, &d, name);
         assert!(demo.json["ground_truth"].is_array());
         for seed in SEEDS {
-            let scene = generate::new_scene(&demo.scene, seed);
+            let scene = generate::new_scene(&demo.scene, &profile(), seed);
             let line = trial(&d, name, &demo, &scene);
             summary.push_str(&format!("{name} seed {seed}: {line}\n"));
         }
@@ -233,7 +240,7 @@ fn an_arm_that_cannot_reach_is_replaced_by_the_other_or_by_a_hand_off() {
     let Some(dir) = common::corpora("baxter") else { return };
     let d = common::domain("domains/baxter.htn");
     let demo = load_demo(&dir, &d, "remove_red_drive_1");
-    let mut scene = generate::new_scene(&demo.scene, 7);
+    let mut scene = generate::new_scene(&demo.scene, &profile(), 7);
     let red = dock(&scene);
     let grasps = |im: &Imitation, arm: f64| {
         im.outcome.plans[0]
@@ -243,13 +250,13 @@ fn an_arm_that_cannot_reach_is_replaced_by_the_other_or_by_a_hand_off() {
     };
 
     // The left arm, which the planner tries first, cannot reach the red drive's slot.
-    scene.reach.left = without(&[&red.red_slot], &scene);
+    scene.reach.insert("left".into(), without(&[&red.red_slot], &scene));
     let im = run(&d, &demo, &scene);
     trial(&d, "remove_red_drive_1", &demo, &scene);
     assert!(grasps(&im, 2.0) && !grasps(&im, 1.0), "the right arm takes the drive");
 
     // Nor can the right arm reach the bin: one arm takes the drive, the other throws it away.
-    scene.reach.right = without(&["discard-bin"], &scene);
+    scene.reach.insert("right".into(), without(&["discard-bin"], &scene));
     let im = run(&d, &demo, &scene);
     trial(&d, "remove_red_drive_1", &demo, &scene);
     let plan = &im.outcome.plans[0];
@@ -258,7 +265,7 @@ fn an_arm_that_cannot_reach_is_replaced_by_the_other_or_by_a_hand_off() {
     assert!(grasps(&im, 2.0), "the right arm takes the drive");
 
     // With neither arm reaching the bin there is no plan, and the failure says where.
-    scene.reach.left = without(&["discard-bin"], &scene);
+    scene.reach.insert("left".into(), without(&["discard-bin"], &scene));
     let im = run(&d, &demo, &scene);
     assert_eq!(im.outcome.status, Status::NoPlan);
 }
@@ -268,9 +275,10 @@ fn a_missing_counterpart_is_named() {
     let Some(dir) = common::corpora("baxter") else { return };
     let d = common::domain("domains/baxter.htn");
     let demo = load_demo(&dir, &d, "remove_red_drive_1");
-    let mut scene = generate::new_scene(&demo.scene, 1);
+    let mut scene = generate::new_scene(&demo.scene, &profile(), 1);
     scene.objects.retain(|o| o.kind != "Cartridge");
-    let err = imitation::imitate(&d, &demo.obs, &demo.scene, &scene, &planner::Options::default()).unwrap_err();
+    let err =
+        imitation::imitate(&d, &demo.obs, &demo.scene, &scene, &profile(), &planner::Options::default()).unwrap_err();
     assert!(err.to_string().contains("demo object `c4` (type Cartridge)"), "{err}");
 }
 
@@ -281,7 +289,7 @@ fn imitate_from_the_command_line() {
     let demo = demo.to_str().expect("path");
     let tmp = common::scratch("imitate");
     let scene_path = tmp.join("scene.json");
-    let scene = common::htnc(&["scene", demo, "--seed", "3"]);
+    let scene = common::htnc(&["scene", demo, "--seed", "3", "--profile", "domains/baxter.scene.json"]);
     assert_eq!(scene.code, 0, "{}", scene.stderr);
     std::fs::write(&scene_path, &scene.stdout).expect("write scene");
     let run =
@@ -295,19 +303,19 @@ fn imitate_from_the_command_line() {
     assert!(json["plan"]["actions"].as_array().is_some_and(|a| a.len() == 14), "{}", json["plan"]);
     assert_eq!(json["plan"]["tree"]["children"].as_array().map(Vec::len), Some(6));
     let spare = json["matching"]["c5"].as_str().expect("the spare is matched");
-    let parsed = Scene::from_json(&scene.stdout).expect("scene");
-    assert_eq!(type_of(&parsed, parsed.object(spare).and_then(|o| o.parent.as_deref()).expect("a place")), "Block");
+    let parsed = Scene::from_json(&scene.stdout, &profile()).expect("scene");
+    assert_eq!(type_of(&parsed, parsed.object(spare).and_then(|o| o.on.as_deref()).expect("a place")), "Block");
     let text = common::htnc(&["imitate", "domains/baxter.htn", demo, scene_path.to_str().expect("path")]);
     assert!(text.stdout.contains(&format!("c5 -> {spare}")), "{}", text.stdout);
     let dot =
         common::htnc(&["imitate", "domains/baxter.htn", demo, scene_path.to_str().expect("path"), "--format", "dot"]);
     assert!(dot.stdout.contains("cluster_plan"), "{}", dot.stdout);
 
-    std::fs::write(&scene_path, r#"{"objects": [{"id": "a", "type": "Block", "parent": "nowhere"}]}"#).expect("write");
+    std::fs::write(&scene_path, r#"{"objects": [{"id": "a", "type": "Block", "on": "nowhere"}]}"#).expect("write");
     let bad = common::htnc(&["imitate", "domains/baxter.htn", demo, scene_path.to_str().expect("path")]);
     assert_eq!(bad.code, 1);
-    assert!(bad.stderr.contains("$.objects[0].parent: object `a` has parent `nowhere`"), "{}", bad.stderr);
-    assert!(bad.stderr.contains("scene.json:1:53"), "line and column: {}", bad.stderr);
+    assert!(bad.stderr.contains("$.objects[0].on: object `a` names `nowhere`"), "{}", bad.stderr);
+    assert!(bad.stderr.contains("scene.json:1:49"), "line and column: {}", bad.stderr);
     std::fs::remove_dir_all(&tmp).ok();
 }
 
@@ -402,11 +410,14 @@ fn the_bundled_demonstration_is_imitated_and_learned() {
     let d = common::domain("domains/baxter.htn");
     let path = common::root().join("examples/dock-demo.json");
     let demo = read_demo(&path, &d);
-    let scene =
-        Scene::from_json(&std::fs::read_to_string(common::root().join("examples/dock-scene.json")).expect("scene"))
-            .expect("scene");
+    let scene = Scene::from_json(
+        &std::fs::read_to_string(common::root().join("examples/dock-scene.json")).expect("scene"),
+        &profile(),
+    )
+    .expect("scene");
     let line = trial(&d, "replace_red_with_spare_0", &demo, &scene);
-    assert_eq!(line, "6 intentions, 14 actions (6 left, 8 right)");
+    // The demonstrator used the right arm throughout, and so does the robot.
+    assert_eq!(line, "6 intentions, 14 actions (0 left, 14 right)");
     learn_round_trip(
         &path,
         &[("c2", "c1"), ("dock-body_2_1", "dock-body_1_1"), ("dock-body_2_2", "dock-body_1_2")],

@@ -156,7 +156,8 @@ fn every_order_of_a_large_unordered_group_is_searched() {
         .collect::<Vec<_>>()
         .join(" ");
     let steps: String = (1..=8).map(|i| format!("(!s{i})")).collect::<Vec<_>>().join(" ");
-    let text = format!("(defdomain d ({ops} (:method (all) () (:unordered {steps}))))\n(defproblem p d ((ready 8)) ((all)))");
+    let text =
+        format!("(defdomain d ({ops} (:method (all) () (:unordered {steps}))))\n(defproblem p d ((ready 8)) ((all)))");
     let d = common::compile("unordered.htn", &text);
     let loaded = htnc::load(vec![htnc::Source::new("unordered.htn", text.as_str())], &Hooks::builtin());
     let p = &loaded.problems[0].problem;
@@ -185,6 +186,7 @@ fn imitation_refuses_to_plan_an_unknown_argument() {
 
 #[test]
 fn a_relation_without_a_predicate_is_refused_when_read() {
-    let errors = htnc::imitation::Scene::from_json(r#"{"objects": [], "relations": [[1, 2]]}"#).expect_err("invalid");
+    let errors = htnc::imitation::Scene::from_json(r#"{"objects": [], "relations": [[1, 2]]}"#, &Default::default())
+        .expect_err("invalid");
     assert!(errors[0].to_string().contains("predicate name first"), "{}", errors[0]);
 }

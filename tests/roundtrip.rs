@@ -158,5 +158,5 @@ fn monroe_goals_with_random_choices() {
 
 #[test]
 fn baxter_goals_in_a_dock_scene() {
-    round_trip_examples("domains/baxter.htn", "examples/baxter-problems.htn", 6, &[None, Some(1), Some(2), Some(3)]);
+    round_trip_examples("domains/baxter.htn", "examples/baxter-problems.htn", 7, &[None, Some(1), Some(2), Some(3)]);
 }

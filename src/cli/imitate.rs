@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use htnc::diagnostics::render;
-use htnc::imitation::{self, ImitationError, Scene, demo, generate};
+use htnc::imitation::{self, ImitationError, Profile, Scene, demo, generate};
 use htnc::output::imitation::View;
 use htnc::planner::{self, Status};
 use htnc::{Loaded, Source};
@@ -25,6 +25,9 @@ pub struct Imitate {
     /// The demonstration's initial scene (default: reconstructed from the SMILE file).
     #[arg(long)]
     demo_scene: Option<PathBuf>,
+    /// The scene profile (default: the domain's, `DOMAIN.scene.json` beside it, if there is one).
+    #[arg(long)]
+    profile: Option<PathBuf>,
     /// Stop each stage (explaining, choosing a cover, planning) after this many seconds.
     #[arg(long, value_name = "S", value_parser = common::seconds)]
     timeout: Option<Duration>,
@@ -46,6 +49,9 @@ pub struct Learn {
     /// Where to write the extended domain.
     #[arg(short, long)]
     output: PathBuf,
+    /// The scene profile (default: the domain's, `DOMAIN.scene.json` beside it, if there is one).
+    #[arg(long)]
+    profile: Option<PathBuf>,
 }
 
 /// Print a SMILE demonstration's reconstructed initial scene, or a random new one.
@@ -56,6 +62,18 @@ pub struct SceneCmd {
     /// Print a new random scene like the demonstration's, drawn with this seed.
     #[arg(long)]
     seed: Option<u64>,
+    /// The scene profile whose rules rebuild the demonstration's scene and make new ones.
+    #[arg(long)]
+    profile: Option<PathBuf>,
+}
+
+/// The profile given, else the one beside the domain (`baxter.htn` → `baxter.scene.json`),
+/// else the default one (no agents, no rules).
+fn profile(given: Option<&Path>, domain: Option<&Path>) -> Result<Result<Profile, ExitCode>, CliError> {
+    let beside = domain.map(|d| d.with_extension("scene.json")).filter(|p| p.is_file());
+    let Some(path) = given.map(Path::to_path_buf).or(beside) else { return Ok(Ok(Profile::default())) };
+    let source = common::read(&path)?;
+    Ok(Profile::from_json(&source.text).map_err(|e| fail(&e, &source)))
 }
 
 fn fail(e: &ImitationError, source: &Source) -> ExitCode {
@@ -68,9 +86,9 @@ fn read_json(source: &Source) -> Result<serde_json::Value, ExitCode> {
         .map_err(|e| fail(&ImitationError::Demo(format!("{}: not JSON: {e}", source.name)), source))
 }
 
-fn read_scene(path: &Path) -> Result<Result<Scene, ExitCode>, CliError> {
+fn read_scene(path: &Path, profile: &Profile) -> Result<Result<Scene, ExitCode>, CliError> {
     let source = common::read(path)?;
-    Ok(Scene::from_json(&source.text).map_err(|errors| {
+    Ok(Scene::from_json(&source.text, profile).map_err(|errors| {
         for e in &errors {
             eprint!("{}", render(e, &source, common::style()));
         }
@@ -78,9 +96,9 @@ fn read_scene(path: &Path) -> Result<Result<Scene, ExitCode>, CliError> {
     }))
 }
 
-fn demo_scene(demo: &Source, given: Option<&Path>) -> Result<Result<Scene, ExitCode>, CliError> {
+fn demo_scene(demo: &Source, given: Option<&Path>, profile: &Profile) -> Result<Result<Scene, ExitCode>, CliError> {
     if let Some(path) = given {
-        return read_scene(path);
+        return read_scene(path, profile);
     }
     let json = match read_json(demo) {
         Ok(j) => j,
@@ -90,7 +108,7 @@ fn demo_scene(demo: &Source, given: Option<&Path>) -> Result<Result<Scene, ExitC
         let e = ImitationError::Demo(format!("{} is not a SMILE demonstration, so its scene is unknown", demo.name));
         return Ok(Err(fail(&e, demo)));
     }
-    Ok(demo::scene(&json).map_err(|e| fail(&e, demo)))
+    Ok(demo::scene(&json, profile).map_err(|e| fail(&e, demo)))
 }
 
 macro_rules! or_exit {
@@ -111,10 +129,11 @@ impl Imitate {
         let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
         let d = &loaded.domains[0];
         let Some(obs) = common::read_observations(&loaded, d, &self.demo)? else { return Ok(ExitCode::from(1)) };
-        let demo = or_exit!(demo_scene(&common::read(&self.demo)?, self.demo_scene.as_deref())?);
-        let scene = or_exit!(read_scene(&self.scene)?);
+        let profile = or_exit!(profile(self.profile.as_deref(), Some(&self.domain))?);
+        let demo = or_exit!(demo_scene(&common::read(&self.demo)?, self.demo_scene.as_deref(), &profile)?);
+        let scene = or_exit!(read_scene(&self.scene, &profile)?);
         let options = planner::Options { timeout: self.timeout, ..planner::Options::default() };
-        let im = match imitation::imitate(d, &obs, &demo, &scene, &options) {
+        let im = match imitation::imitate(d, &obs, &demo, &scene, &profile, &options) {
             Ok(im) => im,
             Err(e) => return Ok(domain_error(&loaded, d, &e)),
         };
@@ -134,7 +153,8 @@ impl Learn {
         let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
         let d = &loaded.domains[0];
         let Some(obs) = common::read_observations(&loaded, d, &self.demo)? else { return Ok(ExitCode::from(1)) };
-        let text = match imitation::learn(d, &loaded.sources[d.source].text, &obs, &self.name) {
+        let profile = or_exit!(profile(self.profile.as_deref(), Some(&self.domain))?);
+        let text = match imitation::learn(d, &loaded.sources[d.source].text, &obs, &self.name, &profile) {
             Ok(t) => t,
             Err(e) => return Ok(domain_error(&loaded, d, &e)),
         };
@@ -157,12 +177,13 @@ impl SceneCmd {
     pub fn run(self) -> Result<ExitCode, CliError> {
         let source = common::read(&self.demo)?;
         let json = or_exit!(read_json(&source));
-        let scene = match demo::scene(&json) {
+        let profile = or_exit!(profile(self.profile.as_deref(), None)?);
+        let scene = match demo::scene(&json, &profile) {
             Ok(s) => s,
             Err(e) => return Ok(fail(&e, &source)),
         };
         let scene = match self.seed {
-            Some(seed) => generate::new_scene(&scene, seed),
+            Some(seed) => generate::new_scene(&scene, &profile, seed),
             None => scene,
         };
         let mut out = scene.to_json();

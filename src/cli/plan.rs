@@ -78,6 +78,7 @@ impl Plan {
             max_depth: self.max_depth,
             timeout: self.timeout,
             final_state: self.final_state,
+            prefer: None,
         };
         let init = State::from_facts(&d.domain, &p.problem.facts);
         let outcome = match planner::plan(&d.domain, init, &p.problem.tasks, &options) {

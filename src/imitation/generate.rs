@@ -1,180 +1,261 @@
-//! Seeded new scenes for a demonstration, of the kind the paper tested imitation in.
-//!
-//! For a dock demonstration: the same dock and case, but the drawer and every object in it get a
-//! fresh id (so matching cannot go by name), a random module has the red LED and a drive, each
-//! other module holds a drive or not (at least one does), one to three spare drives lie on
-//! random case spots, and the drawer's open and closed positions, the discard bin's free spot
-//! and the drives' poses are drawn at random. For a block demonstration: the same number of
-//! blocks with fresh ids, each on the table at a random place and heading. Both arms reach
-//! everything; `reach` can be edited afterwards to test embodiment.
+//! Seeded new scenes for a demonstration: a program of the scene profile's generator, the first
+//! whose condition the demonstration's scene meets, run step by step (see `profile::Step`) with
+//! a ChaCha8 generator, so the same seed gives the same scene on every machine. The library
+//! knows the steps, never the set-up they describe.
+
+use std::collections::HashMap;
 
 use rand::seq::{IndexedRandom, SliceRandom};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::scene::{Object, Pose, Reach, Relation, Scene};
+use super::profile::{Arg, PoseRange, Profile, Range, Selector, Step};
+use super::scene::{Object, Pose, Relation, Scene};
 use crate::ir::Value;
 use crate::source::canonical;
 
-fn is(o: &Object, ty: &str) -> bool {
-    canonical(&o.kind) == ty
+/// A new random scene like `demo`, made by the first program of the profile that applies (the
+/// demo scene itself, objects shuffled, when none does).
+pub fn new_scene(demo: &Scene, profile: &Profile, seed: u64) -> Scene {
+    let mut g =
+        Generator { rng: ChaCha8Rng::seed_from_u64(seed), scene: demo.clone(), marked: None, fresh: HashMap::new() };
+    let program = profile.generator.iter().find(|p| g.first(&p.when_type).is_some());
+    for step in program.map(|p| p.steps.as_slice()).unwrap_or_default() {
+        g.run(step);
+    }
+    g.number_fresh_ids();
+    g.scene.objects.shuffle(&mut g.rng);
+    g.scene
 }
 
-fn fresh_ids(rng: &mut ChaCha8Rng, prefix: &str, n: usize) -> Vec<String> {
-    let mut ids: Vec<String> = (1..=n).map(|k| format!("{prefix}-{k}")).collect();
-    ids.shuffle(rng);
-    ids
+struct Generator {
+    rng: ChaCha8Rng,
+    scene: Scene,
+    /// The object a `mark` step chose.
+    marked: Option<String>,
+    /// Objects given a fresh id, by prefix, to be numbered in random order at the end.
+    fresh: HashMap<String, Vec<String>>,
 }
 
-fn small_pose(rng: &mut ChaCha8Rng, spread: f64) -> Pose {
-    Pose::planar(
-        rng.random_range(-0.05..0.05),
-        rng.random_range(-spread..spread),
-        rng.random_range(-spread..spread),
-        rng.random_range(0.0..spread),
-    )
-}
+impl Generator {
+    fn is(o: &Object, ty: &str) -> bool {
+        canonical(&o.kind) == canonical(ty)
+    }
 
-/// A new random scene like the demonstration's initial scene `demo`.
-pub fn new_scene(demo: &Scene, seed: u64) -> Scene {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    if demo.objects.iter().any(|o| is(o, "dockdrawer")) { dock(demo, &mut rng) } else { blocks(demo, &mut rng) }
-}
+    /// The id of the first object of a type.
+    fn first(&self, ty: &str) -> Option<String> {
+        self.scene.objects.iter().find(|o| Self::is(o, ty)).map(|o| o.id.clone())
+    }
 
-fn descendants(scene: &Scene, root: &str) -> Vec<usize> {
-    let mut out = Vec::new();
-    let mut stack = vec![root.to_string()];
-    while let Some(id) = stack.pop() {
-        for i in scene.children(Some(&id)) {
-            stack.push(scene.objects[i].id.clone());
-            out.push(i);
+    fn sample(&mut self, r: Range) -> f64 {
+        match r {
+            Range::Fixed(x) => x,
+            Range::Between(a, b) if b > a => self.rng.random_range(a..b),
+            Range::Between(a, _) => a,
         }
     }
-    out
-}
 
-fn dock(demo: &Scene, rng: &mut ChaCha8Rng) -> Scene {
-    let drawer = demo.objects.iter().find(|o| is(o, "dockdrawer")).expect("a dock scene has a drawer");
-    let case = drawer.parent.clone().unwrap_or_else(|| "dock-case".to_string());
-    // Keep everything but the drives; rename the drawer's parts.
-    let mut objects: Vec<Object> = demo.objects.iter().filter(|o| !is(o, "cartridge")).cloned().collect();
-    let kept = Scene { objects: objects.clone(), ..demo.clone() };
-    let parts = descendants(&kept, &drawer.id);
-    let names = fresh_ids(rng, "part", parts.len());
-    let mut rename: std::collections::HashMap<String, String> =
-        parts.iter().zip(names).map(|(&i, new)| (kept.objects[i].id.clone(), new)).collect();
-    rename.insert(drawer.id.clone(), "drawer".to_string());
-    for o in &mut objects {
-        if let Some(new) = rename.get(&o.id) {
-            o.id = new.clone();
-        }
-        if let Some(new) = o.parent.as_ref().and_then(|p| rename.get(p)) {
-            o.parent = Some(new.clone());
-        }
-        o.attributes.shift_remove("colour");
+    fn pose(&mut self, p: PoseRange) -> Pose {
+        let (angle, x, y, z) = (self.sample(p.angle), self.sample(p.x), self.sample(p.y), self.sample(p.z));
+        Pose::planar(angle, x, y, z)
     }
-    let renamed = Scene { objects: objects.clone(), ..demo.clone() };
-    let modules: Vec<String> = renamed.objects.iter().filter(|o| is(o, "dockmodule")).map(|o| o.id.clone()).collect();
-    let part = |module: &str, ty: &str| {
-        renamed
-            .children(Some(module))
-            .into_iter()
-            .map(|i| &renamed.objects[i])
-            .find(|o| is(o, ty))
-            .map(|o| o.id.clone())
-    };
-    let red = rng.random_range(0..modules.len().max(1));
-    let mut occupied: Vec<bool> = (0..modules.len()).map(|m| m == red || rng.random_bool(0.5)).collect();
-    if modules.len() > 1 && occupied.iter().filter(|&&o| o).count() < 2 {
-        let other = (red + 1 + rng.random_range(0..modules.len() - 1)) % modules.len();
-        occupied[other] = true;
+
+    /// A placeholder id for a new object; numbered at the end.
+    fn fresh_id(&mut self, prefix: &str) -> String {
+        let ids = self.fresh.entry(prefix.to_string()).or_default();
+        let id = format!("\u{0}{prefix}\u{0}{}", ids.len());
+        ids.push(id.clone());
+        id
     }
-    for (m, module) in modules.iter().enumerate() {
-        if let Some(led) = part(module, "dockled")
-            && let Some(o) = objects.iter_mut().find(|o| o.id == led)
-        {
-            o.attributes.insert("colour".to_string(), if m == red { "red" } else { "green" }.to_string());
+
+    fn selects(&self, o: &Object, s: &Selector) -> bool {
+        s.kind.as_ref().is_none_or(|k| Self::is(o, k))
+            && s.part_of_type
+                .as_ref()
+                .is_none_or(|t| o.part_of.as_deref().and_then(|w| self.scene.object(w)).is_some_and(|w| Self::is(w, t)))
+    }
+
+    /// Every part of `id`, transitively.
+    fn parts(&self, id: &str) -> Vec<usize> {
+        let mut out = Vec::new();
+        let mut stack = vec![id.to_string()];
+        while let Some(at) = stack.pop() {
+            for (i, o) in self.scene.objects.iter().enumerate() {
+                if o.part_of.as_deref() == Some(at.as_str()) {
+                    stack.push(o.id.clone());
+                    out.push(i);
+                }
+            }
         }
+        out
     }
-    let spots: Vec<String> = demo
-        .objects
-        .iter()
-        .filter(|o| o.parent.as_deref() == Some(case.as_str()) && is(o, "block"))
-        .map(|o| o.id.clone())
-        .collect();
-    let spares = rng.random_range(1..=3);
-    let ids = fresh_ids(rng, "drive", occupied.iter().filter(|&&o| o).count() + spares);
-    let mut ids = ids.into_iter();
-    for (m, module) in modules.iter().enumerate() {
-        if occupied[m]
-            && let (Some(slot), Some(id)) = (part(module, "dockslot"), ids.next())
-        {
-            let pose = small_pose(rng, 0.01);
-            objects.push(Object {
-                id,
-                kind: "Cartridge".into(),
-                parent: Some(slot),
-                pose: Some(pose),
-                attributes: Default::default(),
-            });
+
+    fn rename(&mut self, from: &str, to: &str) {
+        for o in &mut self.scene.objects {
+            if o.id == from {
+                o.id = to.to_string();
+            }
+            for place in [&mut o.part_of, &mut o.on] {
+                if place.as_deref() == Some(from) {
+                    *place = Some(to.to_string());
+                }
+            }
         }
     }
-    for id in ids {
-        let spot = spots.choose(rng).cloned().unwrap_or_else(|| case.clone());
-        let pose =
-            Pose::planar(rng.random_range(-0.3..0.3), rng.random_range(-0.2..0.2), rng.random_range(-0.2..0.2), 0.05);
-        objects.push(Object {
+
+    fn add(&mut self, kind: &str, prefix: &str, on: String, pose: Pose) {
+        let id = self.fresh_id(prefix);
+        let object = Object {
             id,
-            kind: "Cartridge".into(),
-            parent: Some(spot),
+            kind: kind.to_string(),
+            part_of: None,
+            on: Some(on),
             pose: Some(pose),
             attributes: Default::default(),
-        });
+        };
+        self.scene.objects.push(object);
     }
-    let closed = Pose::planar(0.0, rng.random_range(0.0..0.3), 0.0, 0.025);
-    if let Some(o) = objects.iter_mut().find(|o| is(o, "dockdrawer")) {
-        o.parent = Some(case.clone());
-        o.pose = Some(closed);
-    }
-    objects.shuffle(rng);
-    let drawer_id = "drawer".to_string();
-    let target = |mode: &str, pose: Pose| {
-        let (r, t) = pose.values();
-        Relation::new("drawer-target", vec![Value::sym(&drawer_id), Value::sym(mode), Value::sym(&case), r, t])
-    };
-    let open = Pose::planar(0.0, rng.random_range(3.4..3.9), rng.random_range(-0.05..0.05), 0.025);
-    let shut = Pose::planar(0.0, rng.random_range(0.0..0.2), rng.random_range(-0.05..0.05), 0.025);
-    let bin = Pose::planar(
-        rng.random_range(-0.5..0.5),
-        rng.random_range(-2.6..-1.8),
-        rng.random_range(0.4..2.1),
-        rng.random_range(6.0..8.0),
-    );
-    let spot = |place: &str, pose: Pose| {
-        let (r, t) = pose.values();
-        Relation::new("free-spot", vec![Value::sym(place), r, t])
-    };
-    let mut relations = vec![target("open", open), target("closed", shut), spot("discard-bin", bin)];
-    for s in &spots {
-        relations.push(spot(s, small_pose(rng, 0.2)));
-    }
-    Scene { objects, gripping: ["nothing".into(), "nothing".into()], reach: Reach::default(), relations }
-}
 
-fn blocks(demo: &Scene, rng: &mut ChaCha8Rng) -> Scene {
-    let on_table: Vec<usize> = demo.children(Some("table"));
-    let ids = fresh_ids(rng, "block", on_table.len());
-    let mut objects: Vec<Object> =
-        demo.objects.iter().enumerate().filter(|(i, _)| !on_table.contains(i)).map(|(_, o)| o.clone()).collect();
-    // Blocks lie on a grid of cells, one each, at a random place and heading within the cell.
-    let mut cells: Vec<(i32, i32)> = (0..6).flat_map(|x| (0..4).map(move |y| (x, y))).collect();
-    cells.shuffle(rng);
-    for ((&i, id), (cx, cy)) in on_table.iter().zip(ids).zip(cells.into_iter().cycle()) {
-        let x = -1.5 + 0.5 * f64::from(cx) + rng.random_range(-0.1..0.1);
-        let y = 0.5 + 0.5 * f64::from(cy) + rng.random_range(-0.1..0.1);
-        let pose = Pose::planar(rng.random_range(-std::f64::consts::PI..std::f64::consts::PI), x, y, 0.0);
-        objects.push(Object { id, pose: Some(pose), parent: Some("table".into()), ..demo.objects[i].clone() });
+    fn run(&mut self, step: &Step) {
+        match step {
+            Step::Rename { kind, to, parts } => {
+                let Some(id) = self.first(kind) else { return };
+                let members: Vec<String> =
+                    self.parts(&id).into_iter().map(|i| self.scene.objects[i].id.clone()).collect();
+                for p in members {
+                    let new = self.fresh_id(parts);
+                    self.rename(&p, &new);
+                }
+                self.rename(&id, &canonical(to));
+            }
+            Step::Remove { kind } => self.scene.objects.retain(|o| !Self::is(o, kind)),
+            Step::Mark { kind, key, value, otherwise } => {
+                let candidates: Vec<usize> =
+                    (0..self.scene.objects.len()).filter(|&i| Self::is(&self.scene.objects[i], kind)).collect();
+                let chosen = candidates.choose(&mut self.rng).copied();
+                self.marked = chosen.map(|i| self.scene.objects[i].id.clone());
+                for i in candidates {
+                    let v = if Some(i) == chosen { value } else { otherwise };
+                    self.scene.objects[i].attributes.insert(key.clone(), v.clone());
+                }
+            }
+            Step::Fill { kind, ids, into, beside_marked, probability, at_least, pose } => {
+                let marked_whole =
+                    self.marked.as_deref().and_then(|m| self.scene.object(m)).and_then(|m| m.part_of.clone());
+                let places: Vec<(String, bool)> = self
+                    .scene
+                    .objects
+                    .iter()
+                    .filter(|o| Self::is(o, into))
+                    .map(|o| (o.id.clone(), *beside_marked && o.part_of.is_some() && o.part_of == marked_whole))
+                    .collect();
+                let mut fill: Vec<bool> = places
+                    .iter()
+                    .map(|(_, forced)| *forced || self.rng.random_bool(probability.clamp(0.0, 1.0)))
+                    .collect();
+                // Top up to `at_least`, choosing among the empty places at random.
+                let mut empty: Vec<usize> = (0..fill.len()).filter(|&i| !fill[i]).collect();
+                empty.shuffle(&mut self.rng);
+                while fill.iter().filter(|&&f| f).count() < (*at_least).min(fill.len()) {
+                    let Some(i) = empty.pop() else { break };
+                    fill[i] = true;
+                }
+                for ((place, _), f) in places.into_iter().zip(fill) {
+                    if f {
+                        let p = self.pose(*pose);
+                        self.add(kind, ids, place, p);
+                    }
+                }
+            }
+            Step::Scatter { kind, ids, count, onto, pose } => {
+                let places: Vec<String> =
+                    self.scene.objects.iter().filter(|o| self.selects(o, onto)).map(|o| o.id.clone()).collect();
+                let n = if count.1 > count.0 { self.rng.random_range(count.0..=count.1) } else { count.0 };
+                for _ in 0..n {
+                    let Some(place) = places.choose(&mut self.rng).cloned() else { break };
+                    let p = self.pose(*pose);
+                    self.add(kind, ids, place, p);
+                }
+            }
+            Step::Arrange { on, ids, cells, origin, spacing, jitter } => {
+                let on = canonical(on);
+                let mut grid: Vec<(u32, u32)> = (0..cells.0).flat_map(|x| (0..cells.1).map(move |y| (x, y))).collect();
+                grid.shuffle(&mut self.rng);
+                let resting: Vec<usize> = (0..self.scene.objects.len())
+                    .filter(|&i| self.scene.objects[i].on.as_deref() == Some(on.as_str()))
+                    .collect();
+                for (i, (cx, cy)) in resting.into_iter().zip(grid.into_iter().cycle()) {
+                    let j = jitter.abs();
+                    let x =
+                        origin.0 + spacing * f64::from(cx) + if j > 0.0 { self.rng.random_range(-j..j) } else { 0.0 };
+                    let y =
+                        origin.1 + spacing * f64::from(cy) + if j > 0.0 { self.rng.random_range(-j..j) } else { 0.0 };
+                    let heading = self.rng.random_range(-std::f64::consts::PI..std::f64::consts::PI);
+                    let old = self.scene.objects[i].id.clone();
+                    let new = self.fresh_id(ids);
+                    self.rename(&old, &new);
+                    self.scene.objects[i].pose = Some(Pose::planar(heading, x, y, 0.0));
+                }
+            }
+            Step::Pose { kind, pose } => {
+                let p = self.pose(*pose);
+                if let Some(o) = self.scene.objects.iter_mut().find(|o| Self::is(o, kind)) {
+                    o.pose = Some(p);
+                }
+            }
+            Step::Relation { predicate, args, for_each } => {
+                let targets: Vec<Option<String>> = match for_each {
+                    Some(s) => {
+                        self.scene.objects.iter().filter(|o| self.selects(o, s)).map(|o| Some(o.id.clone())).collect()
+                    }
+                    None => vec![None],
+                };
+                for target in targets {
+                    let values = self.relation_args(args, target.as_deref());
+                    self.scene.relations.push(Relation::new(predicate, values));
+                }
+            }
+        }
     }
-    objects.shuffle(rng);
-    Scene { objects, gripping: ["nothing".into(), "nothing".into()], reach: Reach::default(), relations: Vec::new() }
+
+    fn relation_args(&mut self, args: &[Arg], each: Option<&str>) -> Vec<Value> {
+        let mut out = Vec::new();
+        for a in args {
+            match a {
+                Arg::Pose { pose } => {
+                    let (r, t) = self.pose(*pose).values();
+                    out.extend([r, t]);
+                }
+                Arg::IdOf { id_of } => out.push(Value::sym(&self.first(id_of).unwrap_or_default())),
+                Arg::Each { .. } => out.push(Value::sym(each.unwrap_or_default())),
+                Arg::Value(v) => {
+                    out.push(crate::explain::smile::value(v).unwrap_or_else(|_| Value::sym(&v.to_string())))
+                }
+            }
+        }
+        out
+    }
+
+    /// Gives the new objects of each prefix the ids `PREFIX-1…` in random order.
+    fn number_fresh_ids(&mut self) {
+        let fresh = std::mem::take(&mut self.fresh);
+        let mut prefixes: Vec<&String> = fresh.keys().collect();
+        prefixes.sort();
+        for prefix in prefixes {
+            let placeholders = &fresh[prefix];
+            let mut numbers: Vec<usize> = (1..=placeholders.len()).collect();
+            numbers.shuffle(&mut self.rng);
+            for (p, n) in placeholders.iter().zip(numbers) {
+                let id = canonical(&format!("{prefix}-{n}"));
+                self.rename(p, &id);
+                for r in &mut self.scene.relations {
+                    for a in &mut r.args {
+                        if *a == Value::sym(p) {
+                            *a = Value::sym(&id);
+                        }
+                    }
+                }
+            }
+        }
+    }
 }

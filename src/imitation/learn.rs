@@ -103,7 +103,13 @@ pub fn skill_method(
 }
 
 /// The domain's text with the skill `name` learned from `obs` added as its last method.
-pub fn learn(d: &CompiledDomain, text: &str, obs: &Observations, name: &str) -> Result<String, ImitationError> {
+pub fn learn(
+    d: &CompiledDomain,
+    text: &str,
+    obs: &Observations,
+    name: &str,
+    profile: &super::Profile,
+) -> Result<String, ImitationError> {
     let skill = crate::source::canonical(name);
     if d.domain.task(Symbol::intern(&skill)).is_some() || d.domain.task(Symbol::intern(&format!("!{skill}"))).is_some()
     {
@@ -116,7 +122,7 @@ pub fn learn(d: &CompiledDomain, text: &str, obs: &Observations, name: &str) -> 
         return Err(ImitationError::SkillSyntax(skill));
     }
     let chosen = choose_cover(d, obs, None)?;
-    let method = skill_method(d, &skill, &chosen.intentions, &demo_objects(d, obs))?;
+    let method = skill_method(d, &skill, &chosen.intentions, &demo_objects(d, obs, profile))?;
     let close = items_close(text, d.domain.name).ok_or_else(|| {
         ImitationError::Demo(format!("cannot find the item list of domain `{}` in its file", d.domain.name))
     })?;

@@ -6,6 +6,9 @@ pub mod demo;
 pub mod generate;
 mod learn;
 pub mod matching;
+mod plan;
+mod pose;
+pub mod profile;
 pub mod scene;
 
 use std::collections::HashSet;
@@ -14,14 +17,15 @@ use miette::Diagnostic;
 use thiserror::Error;
 
 use crate::explain::{self, Count, ExplainError, Observations, Parsimony};
-use crate::ir::{Network, Symbol, TaskTemplate, Term, Value};
-use crate::logic::State;
+use crate::ir::{Symbol, Value};
 use crate::pipeline::CompiledDomain;
-use crate::planner::{self, Outcome, PlanError};
+use crate::planner::PlanError;
 use crate::source::Span;
 use crate::tree::{Intention, Tree};
 pub use learn::{learn, skill_method};
 pub use matching::{Matching, match_scenes};
+pub use plan::{Imitation, imitate, network, substitute};
+pub use profile::Profile;
 pub use scene::Scene;
 
 /// Why imitation or learning cannot go on.
@@ -53,6 +57,19 @@ pub enum ImitationError {
         /// The value at that path.
         #[label("here")]
         span: Option<Span>,
+    },
+    /// A scene profile that is not JSON of the profile's shape.
+    #[error("not a scene profile: {message}")]
+    #[diagnostic(
+        code(htnc::imitation::profile),
+        help("a scene profile is described in the README, \"Scene profiles\"")
+    )]
+    Profile {
+        /// The reader's message.
+        message: String,
+        /// Where the reader stopped.
+        #[label("here")]
+        span: Span,
     },
     /// A demonstration that cannot be turned into a scene.
     #[error("{0}")]
@@ -180,10 +197,11 @@ pub fn choose_cover(
     Ok(Chosen { intentions, trees, candidates: e.counts.min_cardinality.unwrap_or(Count::ZERO) })
 }
 
-/// The demonstration's objects: every symbol with a `type` fact in its first state.
-pub fn demo_objects(d: &CompiledDomain, obs: &Observations) -> HashSet<Symbol> {
+/// The demonstration's objects: every symbol with a type fact (as the profile names it) in its
+/// first state.
+pub fn demo_objects(d: &CompiledDomain, obs: &Observations, profile: &Profile) -> HashSet<Symbol> {
     let Some(state) = obs.states.first() else { return HashSet::new() };
-    let ty = Symbol::intern("type");
+    let ty = Symbol::intern(&crate::source::canonical(&profile.facts.kind));
     state
         .facts(&d.domain)
         .into_iter()
@@ -195,96 +213,6 @@ pub fn demo_objects(d: &CompiledDomain, obs: &Observations) -> HashSet<Symbol> {
         .collect()
 }
 
-/// What imitating a demonstration in a scene produced.
-#[derive(Clone, Debug)]
-pub struct Imitation {
-    /// Demo objects matched to scene objects.
-    pub matching: Matching,
-    /// The chosen cover of the demonstration.
-    pub chosen: Chosen,
-    /// Its intentions with the scene's objects substituted: the task network planned.
-    pub intentions: Vec<Intention>,
-    /// The planner's outcome (at most one plan).
-    pub outcome: Outcome,
-}
-
 pub(crate) fn intention_text(d: &CompiledDomain, i: &Intention) -> String {
     crate::output::trees::intention_text(&d.domain, i)
-}
-
-/// Whether a symbol names an object of the demonstration (in its states or its scene).
-fn is_demo_object(s: Symbol, objects: &HashSet<Symbol>, demo: &Scene) -> bool {
-    objects.contains(&s) || demo.object(s.as_str()).is_some()
-}
-
-/// Replaces matched demo objects in each intention; a demo object without counterpart fails.
-pub fn substitute(
-    d: &CompiledDomain,
-    intentions: &[Intention],
-    objects: &HashSet<Symbol>,
-    demo: &Scene,
-    matching: &Matching,
-) -> Result<Vec<Intention>, ImitationError> {
-    intentions
-        .iter()
-        .map(|i| {
-            let args = i
-                .args
-                .iter()
-                .map(|a| match a {
-                    Some(Value::Sym(s)) if is_demo_object(*s, objects, demo) => match matching.pairs.get(s.as_str()) {
-                        Some(to) => Ok(Some(Value::sym(to))),
-                        None => Err(ImitationError::MissingCounterpart {
-                            object: s.to_string(),
-                            kind: demo.object(s.as_str()).map_or("unknown".to_string(), |o| o.kind.clone()),
-                            intention: intention_text(d, i),
-                        }),
-                    },
-                    Some(v) => Ok(Some(v.clone())),
-                    None => Err(ImitationError::UnknownArgument { intention: intention_text(d, i) }),
-                })
-                .collect::<Result<_, _>>()?;
-            Ok(Intention { task: i.task, args })
-        })
-        .collect()
-}
-
-/// The task network of intentions, in order; every argument must be known.
-pub fn network(d: &CompiledDomain, intentions: &[Intention]) -> Result<Network, ImitationError> {
-    let tasks = intentions
-        .iter()
-        .map(|i| {
-            let args = i.args.iter().map(|a| a.clone().map(Term::Const)).collect::<Option<_>>();
-            let args = args.ok_or_else(|| ImitationError::UnknownArgument { intention: intention_text(d, i) })?;
-            Ok(TaskTemplate { task: i.task, args, span: Span::new(0, 0) })
-        })
-        .collect::<Result<_, ImitationError>>()?;
-    Ok(Network::sequence(tasks))
-}
-
-/// Explains `obs`, matches `demo` to `scene`, and plans the chosen cover's intentions in `scene`.
-pub fn imitate(
-    d: &CompiledDomain,
-    obs: &Observations,
-    demo: &Scene,
-    scene: &Scene,
-    options: &planner::Options,
-) -> Result<Imitation, ImitationError> {
-    let chosen = choose_cover(d, obs, options.timeout)?;
-    let objects = demo_objects(d, obs);
-    let manipulated: HashSet<String> = chosen
-        .intentions
-        .iter()
-        .flat_map(|i| i.args.iter().flatten())
-        .filter_map(|a| match a {
-            Value::Sym(s) if is_demo_object(*s, &objects, demo) => Some(s.to_string()),
-            _ => None,
-        })
-        .collect();
-    let matching = match_scenes(demo, scene, &manipulated);
-    let intentions = substitute(d, &chosen.intentions, &objects, demo, &matching)?;
-    let init = State::from_facts(&d.domain, &scene.facts());
-    let options = planner::Options { plans: 1, ..*options };
-    let outcome = planner::plan(&d.domain, init, &network(d, &intentions)?, &options)?;
-    Ok(Imitation { matching, chosen, intentions, outcome })
 }

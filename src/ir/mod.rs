@@ -8,6 +8,7 @@ mod network;
 pub mod print;
 mod symbol;
 mod value;
+mod walk;
 
 use std::sync::Arc;
 

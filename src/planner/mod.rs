@@ -22,8 +22,12 @@ use crate::ir::{Domain, Fact, GroundTask, Network};
 use crate::logic::{Env, EvalError, Evaluator, State};
 use crate::tree::Tree;
 
+/// How much a caller prefers reducing `task` to these `children`: reductions are tried in
+/// decreasing preference, ties in the usual order (imitation prefers what was demonstrated).
+pub type Preference = std::sync::Arc<dyn Fn(&GroundTask, &[GroundTask]) -> usize + Send + Sync>;
+
 /// Options of one planning run.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone)]
 pub struct Options {
     /// Find up to this many plans (1: the first).
     pub plans: usize,
@@ -35,11 +39,26 @@ pub struct Options {
     pub timeout: Option<Duration>,
     /// Keep each plan's final state.
     pub final_state: bool,
+    /// Which reductions to try first.
+    pub prefer: Option<Preference>,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { plans: 1, random: None, max_depth: None, timeout: None, final_state: false }
+        Options { plans: 1, random: None, max_depth: None, timeout: None, final_state: false, prefer: None }
+    }
+}
+
+impl std::fmt::Debug for Options {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Options")
+            .field("plans", &self.plans)
+            .field("random", &self.random)
+            .field("max_depth", &self.max_depth)
+            .field("timeout", &self.timeout)
+            .field("final_state", &self.final_state)
+            .field("prefer", &self.prefer.is_some())
+            .finish()
     }
 }
 

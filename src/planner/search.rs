@@ -179,6 +179,11 @@ impl<'d> Search<'d> {
         if let Some(rng) = &mut self.rng {
             found.shuffle(rng);
         }
+        if let Some(prefer) = &self.options.prefer {
+            let task = &self.agenda.nodes[slot as usize].task;
+            // Stable: among equally preferred reductions the order stays.
+            found.sort_by_cached_key(|r| std::cmp::Reverse(prefer(task, &r.children)));
+        }
         let mark = self.agenda.mark();
         self.reduce(slot, &mut found[0]);
         self.frames.push(Frame::Refine { slot, reductions: found, next: 1, mark });
