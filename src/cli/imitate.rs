@@ -57,7 +57,7 @@ pub struct Learn {
 /// Print a SMILE demonstration's reconstructed initial scene, or a random new one.
 #[derive(clap::Args)]
 pub struct SceneCmd {
-    /// The SMILE demonstration.
+    /// A SMILE demonstration (its rebuilt initial scene is the template), or a scene.
     demo: PathBuf,
     /// Print a new random scene like the demonstration's, drawn with this seed.
     #[arg(long)]
@@ -178,9 +178,13 @@ impl SceneCmd {
         let source = common::read(&self.demo)?;
         let json = or_exit!(read_json(&source));
         let profile = or_exit!(profile(self.profile.as_deref(), None)?);
-        let scene = match demo::scene(&json, &profile) {
-            Ok(s) => s,
-            Err(e) => return Ok(fail(&e, &source)),
+        let scene = if htnc::explain::smile::is_smile(&json) {
+            match demo::scene(&json, &profile) {
+                Ok(s) => s,
+                Err(e) => return Ok(fail(&e, &source)),
+            }
+        } else {
+            or_exit!(read_scene(&self.demo, &profile)?)
         };
         let scene = match self.seed {
             Some(seed) => generate::new_scene(&scene, &profile, seed),

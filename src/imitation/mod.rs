@@ -24,7 +24,7 @@ use crate::source::Span;
 use crate::tree::{Intention, Tree};
 pub use learn::{learn, skill_method};
 pub use matching::{Matching, match_scenes};
-pub use plan::{Imitation, imitate, network, substitute};
+pub use plan::{Imitation, constants, imitate, network, substitute};
 pub use profile::Profile;
 pub use scene::Scene;
 

@@ -1,7 +1,9 @@
 //! Helpers shared by the integration tests: one per boundary, so a refactor touches one place.
 #![allow(dead_code)]
 
+pub mod demos;
 pub mod roundtrip;
+pub mod trials;
 pub mod validate;
 
 use std::path::{Path, PathBuf};
@@ -82,6 +84,12 @@ pub fn corpora(sub: &str) -> Option<PathBuf> {
         let _ = std::io::stderr().write_all(notice.as_bytes());
         None
     }
+}
+
+/// The Baxter domain's scene profile.
+pub fn profile() -> htnc::imitation::Profile {
+    let text = std::fs::read_to_string(root().join("domains/baxter.scene.json")).expect("profile");
+    htnc::imitation::Profile::from_json(&text).expect("profile")
 }
 
 /// Compiles one domain source, failing the test with rendered diagnostics.
