@@ -62,7 +62,7 @@ pub struct SceneCmd {
     /// Print a new random scene like the demonstration's, drawn with this seed.
     #[arg(long)]
     seed: Option<u64>,
-    /// The scene profile whose rules rebuild the demonstration's scene and make new ones.
+    /// The scene profile whose rules rebuild the demonstration's scene and make new ones (default: none, no rules).
     #[arg(long)]
     profile: Option<PathBuf>,
 }
