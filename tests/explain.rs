@@ -227,3 +227,20 @@ fn cover_counts_stay_exact_beyond_128_bits() {
         }
     }
 }
+
+/// A nullable task that can also be empty through its own recursion (`c → () | c c c !p`) has
+/// astronomically many ways of being empty; one suffices for a ground task (a fuzz find).
+#[test]
+fn recursive_nullable_tasks_are_checked_for_emptiness_once() {
+    let d = common::compile(
+        "nullable.htn",
+        "(defdomain nullable ((:operator (!p) () () ()) (:method (c) () ()) (:method (c) () ((c) (c) (c) (!p)))))",
+    );
+    let obs = common::observations(&d, r#"{"actions": [["!p"], ["!p"]]}"#);
+    let options = htnc::explain::Options { parsimony: Parsimony::TopLevel, ..Default::default() };
+    let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
+    assert_eq!(e.status, htnc::explain::Status::Complete);
+    // A c over each `!p`, or one c over both (the first under a c that is its first child).
+    assert_eq!(common::cover_set(&d, &e), set(&[&["(c) [0,1)", "(c) [1,2)"], &["(c) [0,2)"]]));
+    assert_eq!(e.counts.top_level, Some(htnc::explain::Count::from(2usize)));
+}

@@ -6,6 +6,7 @@
 
 pub mod count;
 pub mod covers;
+mod empty;
 pub mod observations;
 pub mod smile;
 pub mod table;

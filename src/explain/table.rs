@@ -15,8 +15,8 @@ use smallvec::SmallVec;
 use super::Observations;
 use crate::causes::{CauseEntry, Causes, Prefix};
 use crate::deadline::Deadline;
-use crate::ir::{Domain, TaskId, TaskTemplate, Term, Value};
-use crate::logic::{Env, EvalError, Evaluator, Flow, State, Stop};
+use crate::ir::{Domain, TaskId, Term, Value};
+use crate::logic::{Env, EvalError, Evaluator, Flow, Stop};
 pub use crate::tree::{Intention, IntentionArgs};
 
 /// Index of a node in the table.
@@ -481,75 +481,9 @@ fn elided(
     let Some((at, template)) = e.elided.get(i) else { return done(env) };
     let position = child_starts.get(*at).copied().unwrap_or(k);
     let state = &cx.obs.states[position];
-    empty(cx.domain, state, env, template, base, 0, &mut |env| elided(cx, env, e, child_starts, k, base, i + 1, done))
-}
-
-/// Nullable tasks nested deeper than this are not followed (a cycle of empty decompositions).
-pub const MAX_EMPTY_DEPTH: usize = 64;
-
-/// Whether a task can decompose to nothing in `state`: some method's first applicable branch
-/// (if-then-else) has a precondition that holds and only children that are empty too.
-pub fn empty(
-    domain: &Domain,
-    state: &State,
-    env: &mut Env,
-    task: &TaskTemplate,
-    caller: usize,
-    depth: usize,
-    k: &mut dyn FnMut(&mut Env) -> Flow,
-) -> Flow {
-    if depth > MAX_EMPTY_DEPTH {
-        return ControlFlow::Continue(());
-    }
-    let eval = Evaluator::new(domain, state);
-    for &m in domain.methods_of(task.task) {
-        let method = &domain.methods[m.index()];
-        let mark = env.mark();
-        let base = env.push_frame(method.vars.len());
-        let mut flow = ControlFlow::Continue(());
-        let mut head_ok = true;
-        for (h, a) in method.head.iter().zip(task.args.iter()) {
-            match eval.unify(env, h, base, a, caller) {
-                Ok(true) => {}
-                Ok(false) => head_ok = false,
-                Err(err) => flow = Stop::fail(err),
-            }
-        }
-        if head_ok && flow.is_continue() {
-            for branch in &method.branches {
-                let mut any = false;
-                let children = branch.subtasks.tasks();
-                flow = eval.satisfy(env, &branch.pre, base, &mut |env| {
-                    any = true;
-                    all_empty(domain, state, env, children, base, depth + 1, k)
-                });
-                if flow.is_break() || any {
-                    break;
-                }
-            }
-        }
-        env.undo(mark);
-        env.pop_frame(base);
-        flow?;
-    }
-    ControlFlow::Continue(())
-}
-
-fn all_empty(
-    domain: &Domain,
-    state: &State,
-    env: &mut Env,
-    tasks: &[TaskTemplate],
-    base: usize,
-    depth: usize,
-    k: &mut dyn FnMut(&mut Env) -> Flow,
-) -> Flow {
-    match tasks.split_first() {
-        None => k(env),
-        Some((first, rest)) => empty(domain, state, env, first, base, depth, &mut |env| {
-            all_empty(domain, state, env, rest, base, depth, k)
-        }),
-    }
+    super::empty::empty(cx.domain, state, env, template, base, 0, &mut |env| {
+        elided(cx, env, e, child_starts, k, base, i + 1, done)
+    })
 }
 
 /// Statistics in creation order. Only derivations through older nodes count: they cannot

@@ -4,7 +4,8 @@
 use std::ops::ControlFlow;
 
 use super::Observations;
-use super::table::{MAX_EMPTY_DEPTH, NodeId, Table};
+use super::empty::MAX_EMPTY_DEPTH;
+use super::table::{NodeId, Table};
 use crate::causes::Causes;
 use crate::ir::{Domain, TaskKind};
 use crate::logic::{Env, Evaluator, State, Stop};
