@@ -8,8 +8,11 @@ use htnc::{Hooks, Source};
 
 const BLOCKS: &str = include_str!("../domains/blocks.htn");
 const BAXTER: &str = include_str!("../domains/baxter.htn");
+const BLOCKS_PROBLEM: &str = include_str!("../examples/blocks-problem.htn");
 const TOY: &str = include_str!("../domains/toy.htn");
 const BAXTER_PROFILE: &str = include_str!("../domains/baxter.scene.json");
+const ROOMS: &str = include_str!("../examples/rooms-domain.hddl");
+const ROOMS_PROBLEM: &str = include_str!("../examples/rooms-problem.hddl");
 
 /// A `.htn` text: read, check, compile both tables, render every diagnostic.
 pub fn read_htn(text: &str) {
@@ -81,6 +84,22 @@ pub fn corpus(text: &str) {
         let options = htnc::eval::EvalOptions { timeout: Some(std::time::Duration::from_millis(50)), jobs: 1 };
         let outcomes = htnc::eval::evaluate(&d.domain, &d.causes, &[], &sessions, &options, &|| {});
         let _ = htnc::eval::Report::new(&outcomes, 0.0, None).text();
+    }
+}
+
+/// A plan (IPC format or JSON) verified against the bundled HDDL rooms problem, and against the
+/// blocks domain's problem: every text gets a verdict.
+pub fn verify_plan(text: &str) {
+    let plan = Source::new("plan.txt", text);
+    let Ok(plans) = htnc::verify::plans(&plan) else { return };
+    let rooms = vec![Source::new("rooms-domain.hddl", ROOMS), Source::new("rooms-problem.hddl", ROOMS_PROBLEM)];
+    let blocks = vec![Source::new("blocks.htn", BLOCKS), Source::new("tower.htn", BLOCKS_PROBLEM)];
+    for sources in [rooms, blocks] {
+        let loaded = htnc::load(sources, &Hooks::builtin());
+        let p = loaded.problems.first().expect("a bundled problem checks");
+        for h in &plans {
+            let _ = htnc::verify::verify(&loaded.domains[p.domain].domain, &p.problem, h);
+        }
     }
 }
 

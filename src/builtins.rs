@@ -75,10 +75,15 @@ fn compare(args: &[Value], ok: fn(Ordering) -> bool) -> Result<bool, HookError> 
     Ok(ok(compare_numbers(&args[0], &args[1])?))
 }
 
+/// The sum of numbers, as the `+` hook computes it.
+pub fn add(args: &[Value]) -> Result<Value, HookError> {
+    arithmetic(args, i64::checked_add, |x, y| x + y)
+}
+
 /// Adds the built-in hooks.
 pub fn register(hooks: &mut Hooks) -> Result<(), DuplicateHook> {
     hooks
-        .function("+", Arity::at_least(1), "sum of numbers", |a| arithmetic(a, i64::checked_add, |x, y| x + y))?
+        .function("+", Arity::at_least(1), "sum of numbers", add)?
         .function("*", Arity::at_least(1), "product of numbers", |a| arithmetic(a, i64::checked_mul, |x, y| x * y))?
         .function("-", Arity::at_least(1), "difference of numbers; with one argument, its negation", |a| {
             if a.len() == 1 {

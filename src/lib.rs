@@ -12,6 +12,7 @@ pub mod hooks;
 pub mod imitation;
 pub mod ir;
 pub mod json;
+pub mod lisp;
 pub mod logic;
 pub mod output;
 pub mod pipeline;
@@ -21,6 +22,7 @@ pub mod stack;
 pub mod suggest;
 pub mod syntax;
 pub mod tree;
+pub mod verify;
 
 pub use diagnostics::HtncError;
 pub use hooks::Hooks;

@@ -5,7 +5,7 @@ use crate::check;
 use crate::diagnostics::HtncError;
 use crate::hooks::Hooks;
 use crate::ir::{self, Symbol};
-use crate::source::Source;
+use crate::source::{Language, Source};
 use crate::syntax::{self, ast};
 
 /// A domain compiled to both tables.
@@ -110,6 +110,16 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
                 .iter()
                 .flat_map(|p| p.facts.iter().map(|f| (Symbol::intern(&f.name.text), f.args.len())))
                 .collect();
+            // SHOP2 files call Lisp functions; htnc's own language keeps those names free.
+            let lisp;
+            let hooks = if d.language == Language::Shop2 {
+                let mut with = hooks.clone();
+                crate::lisp::register(&mut with);
+                lisp = with;
+                &lisp
+            } else {
+                hooks
+            };
             let checked = check::lower(d, hooks, (!mine.is_empty()).then_some(facts.as_slice()));
             diagnostics.extend(checked.diagnostics.into_iter().map(|e| (i, e.into())));
             if let Some(domain) = checked.domain {
@@ -125,7 +135,17 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
     let mut loaded_problems = Vec::new();
     let known: Vec<&str> = files.iter().flat_map(|f| f.domains.iter().map(|d| d.name.text.as_str())).collect();
     for (i, p) in problems {
-        let Some(di) = domains.iter().position(|d| d.domain.name.as_str() == p.domain.text) else {
+        let mut di = domains.iter().position(|d| d.domain.name.as_str() == p.domain.text);
+        // IPC problems sometimes name another domain than the one they come with: with one
+        // domain given, an HDDL problem is checked against it, with a warning.
+        if di.is_none() && p.language == Language::Hddl && known.len() == 1 && domains.len() == 1 {
+            let domain = domains[0].domain.name.to_string();
+            let (problem, named) = (p.name.text.clone(), p.domain.text.clone());
+            diagnostics
+                .push((i, check::CheckError::ProblemDomainName { problem, named, domain, span: p.domain.span }.into()));
+            di = Some(0);
+        }
+        let Some(di) = di else {
             // A domain that failed to compile has its own diagnostics; do not pile on.
             if !known.contains(&p.domain.text.as_str()) {
                 let help = match crate::suggest::closest(&p.domain.text, known.iter().copied()) {

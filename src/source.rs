@@ -9,6 +9,67 @@ pub fn canonical(text: &str) -> String {
     text.to_lowercase()
 }
 
+/// The language a file is written in, which decides its reader and a few rules of checking.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Language {
+    /// htnc's own SHOP-like language (`.htn`).
+    #[default]
+    Htn,
+    /// A SHOP2 file read as it is (`.shop`, `.shop2`, `.shop3`, `.lisp`): the same forms, with
+    /// SHOP2's leniency (undefined subtasks fail when reached, Lisp functions through `call`).
+    Shop2,
+    /// HDDL, the input language of the IPC HTN tracks (`.hddl`, or text starting `(define`).
+    Hddl,
+}
+
+impl Language {
+    /// The language of a file, by its extension and, failing that, its first form.
+    pub fn of(name: &str, text: &str) -> Language {
+        let ext = std::path::Path::new(name).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("hddl") => Language::Hddl,
+            _ if starts_with_define(text) => Language::Hddl,
+            Some("shop" | "shop2" | "shop3" | "lisp") => Language::Shop2,
+            _ => Language::Htn,
+        }
+    }
+
+    /// Whether a name that neither subtasks nor preconditions fix may stay unknown to EXPLAIN
+    /// (files we read as they are; htnc's own language asks for `?_x` instead).
+    pub fn lenient_parameters(self) -> bool {
+        self != Language::Htn
+    }
+
+    /// The language's name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Language::Htn => "htnc",
+            Language::Shop2 => "SHOP2",
+            Language::Hddl => "HDDL",
+        }
+    }
+}
+
+/// Whether the first form of a text (after blanks and `;` comments) is `(define …`.
+fn starts_with_define(text: &str) -> bool {
+    let mut rest = text.trim_start_matches('\u{feff}');
+    loop {
+        rest = rest.trim_start();
+        match rest.strip_prefix(';') {
+            Some(comment) => rest = comment.split_once('\n').map_or("", |(_, r)| r),
+            None => break,
+        }
+    }
+    let Some(after) = rest.strip_prefix('(') else { return false };
+    let after = after.trim_start();
+    let (Some(word), Some(next)) = (after.get(..6), after.get(6..)) else { return false };
+    word.eq_ignore_ascii_case("define") && next.chars().next().is_none_or(|c| c.is_whitespace() || c == '(')
+}
+
+/// The predicate HDDL's types become: `(:type OBJECT TYPE)` holds for an object's type and each
+/// of its ancestors. No HDDL predicate can be named so, since HDDL names start with a letter.
+pub const TYPE_PREDICATE: &str = ":type";
+
 /// A named source text (a `.htn` file, a problem file, an observation file).
 #[derive(Clone, Debug)]
 pub struct Source {
@@ -28,6 +89,11 @@ impl Source {
     pub fn read(path: &std::path::Path) -> std::io::Result<Self> {
         let text = std::fs::read_to_string(path)?;
         Ok(Source::new(path.display().to_string(), text))
+    }
+
+    /// The language the text is written in.
+    pub fn language(&self) -> Language {
+        Language::of(&self.name, &self.text)
     }
 
     /// The text a span covers.

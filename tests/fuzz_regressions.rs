@@ -41,6 +41,9 @@ fn saved_fuzz_inputs_do_not_panic() {
     for (_, bytes) in inputs("corpus") {
         harness::corpus(&text(&bytes));
     }
+    for (_, bytes) in inputs("verify_plan") {
+        harness::verify_plan(&text(&bytes));
+    }
     for (_, bytes) in inputs("compile_explain") {
         let mut data = arbitrary::Unstructured::new(&bytes);
         if let Ok(spec) = <harness::Spec as arbitrary::Arbitrary>::arbitrary(&mut data) {

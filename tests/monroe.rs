@@ -92,3 +92,28 @@ fn eval_report_of_the_first_50_sessions() {
     }
     insta::assert_json_snapshot!("eval_first_50", report);
 }
+
+/// The original SHOP2 domain, read as it is, gives every session the counts and verdicts of
+/// the hand translation `domains/monroe.htn`.
+#[test]
+fn the_shop2_domain_read_as_it_is_agrees_with_the_translation() {
+    let Some((corpus, common_state)) = corpus_paths() else { return };
+    let shop2 = corpus.with_file_name("monroe-domain.shop2");
+    let loaded = common::load(std::slice::from_ref(&shop2));
+    assert!(!loaded.has_errors(), "{}", common::rendered(&loaded));
+    let original = &loaded.domains[0];
+    let translated = common::domain("domains/monroe.htn");
+    let sessions = htnc::eval::read_corpus(&corpus, Some(500)).expect("corpus");
+    let facts = htnc::eval::read_facts(&common_state).expect("common state");
+    let options = htnc::eval::EvalOptions { timeout: Some(std::time::Duration::from_secs(10)), jobs: 0 };
+    let a = htnc::eval::evaluate(&translated.domain, &translated.causes, &facts, &sessions, &options, &|| {});
+    let b = htnc::eval::evaluate(&original.domain, &original.causes, &facts, &sessions, &options, &|| {});
+    for (x, y) in a.iter().zip(&b) {
+        let key = |o: &htnc::eval::Outcome| {
+            (o.status, o.top_level.clone(), o.min_cardinality.clone(), o.truth_in_top_level, o.truth_in_min_cardinality)
+        };
+        assert_eq!(key(x), key(y), "session {}", x.id);
+        assert_eq!(x.truth_in_top_level_up_to_unknown, y.truth_in_top_level_up_to_unknown, "session {}", x.id);
+    }
+    assert_eq!(a.len(), 500);
+}

@@ -33,7 +33,7 @@
 (defconst htn-mode-font-lock-keywords
   `((,(htn-mode--words '("defdomain" "defproblem" ":operator" ":method" ":-")) 1 font-lock-keyword-face)
     (,(htn-mode--words '(":ordered" ":unordered")) 1 font-lock-builtin-face)
-    (,(htn-mode--words '("and" "or" "not" "imply" "forall" "equal" "=" "assign" "bound" "call")) 1 font-lock-builtin-face)
+    (,(htn-mode--words '("and" "or" "not" "imply" "forall" "equal" "=" "assign" "bound" "call" "eval")) 1 font-lock-builtin-face)
     (,(htn-mode--words '("nil")) 1 font-lock-constant-face)
     ("\\_<\\?_\\(?:\\sw\\|\\s_\\)*" 0 font-lock-comment-face)
     ("\\_<\\?\\(?:\\sw\\|\\s_\\)*" 0 font-lock-variable-name-face)

@@ -65,8 +65,10 @@ fn var(t: &Term) -> Option<VarId> {
 }
 
 /// Per task, per parameter: may EXPLAIN leave it unknown? (A least fixed point: a
-/// parameter is unknown only if it is ignorable and no child or precondition fixes it.)
+/// parameter is unknown only if it is ignorable, or the file is read leniently, and no child
+/// or precondition fixes it.)
 pub fn may_be_unknown(domain: &Domain) -> Vec<Vec<bool>> {
+    let lenient = domain.language.lenient_parameters();
     let mut unknown: Vec<Vec<bool>> = domain.tasks.iter().map(|t| vec![false; t.arity]).collect();
     loop {
         let mut changed = false;
@@ -77,7 +79,7 @@ pub fn may_be_unknown(domain: &Domain) -> Vec<Vec<bool>> {
                 for (i, t) in method.head.iter().enumerate() {
                     if let Term::Var(v) = t
                         && !fixed.contains(v)
-                        && method.vars.is_ignorable(*v)
+                        && (lenient || method.vars.is_ignorable(*v))
                         && !unknown[method.task.index()][i]
                     {
                         unknown[method.task.index()][i] = true;
@@ -113,13 +115,16 @@ pub struct ParamsReport {
     pub params: BranchParams,
     /// Non-ignorable parameters nothing fixes (compile errors for EXPLAIN).
     pub missing: Vec<VarId>,
+    /// Non-ignorable parameters nothing fixes, left unknown since the file is read leniently.
+    pub lenient: Vec<VarId>,
 }
 
-/// Classifies a branch's head parameters.
-pub fn branch_params(method: &Method, branch: &Branch, unknown: &[Vec<bool>]) -> ParamsReport {
+/// Classifies a branch's head parameters. With `lenient` (files read as they are), a
+/// parameter nothing fixes is unknown, like an ignorable one, and is reported in `lenient`.
+pub fn branch_params(method: &Method, branch: &Branch, unknown: &[Vec<bool>], lenient: bool) -> ParamsReport {
     let pre = binds(&branch.pre);
     let by_children = fixed_by_children(branch, unknown);
-    let mut report = ParamsReport { params: BranchParams::default(), missing: Vec::new() };
+    let mut report = ParamsReport { params: BranchParams::default(), missing: Vec::new(), lenient: Vec::new() };
     let mut seen = Vec::new();
     for t in method.head.iter() {
         let Term::Var(v) = t else { continue };
@@ -133,6 +138,9 @@ pub fn branch_params(method: &Method, branch: &Branch, unknown: &[Vec<bool>]) ->
             report.params.from_precondition.push(*v);
         } else if method.vars.is_ignorable(*v) {
             report.params.unknown.push(*v);
+        } else if lenient {
+            report.params.unknown.push(*v);
+            report.lenient.push(*v);
         } else {
             report.missing.push(*v);
         }

@@ -136,6 +136,26 @@ pub enum CausesError {
         #[label("in this branch")]
         branch: Span,
     },
+    /// In a file read as it is, a head parameter nothing determines: EXPLAIN leaves it unknown.
+    #[error("EXPLAIN leaves parameter `?{param}` of `{task}` unknown: nothing in this branch determines it")]
+    #[diagnostic(
+        code(htnc::causes::unknown_parameter),
+        severity(Warning),
+        help(
+            "{language} files are read as they are, so explanations show it as `_`; in htnc's own language, write `?_{param}` to say so"
+        )
+    )]
+    UnknownParameter {
+        /// The task.
+        task: String,
+        /// The parameter.
+        param: String,
+        /// The file's language.
+        language: &'static str,
+        /// The parameter in the head.
+        #[label("not fixed by any subtask or precondition literal")]
+        span: Span,
+    },
     /// More nullable subtasks in one branch than may be left out.
     #[error("this branch has {count} subtasks that can be empty; EXPLAIN leaves out at most {limit} of them")]
     #[diagnostic(
@@ -173,7 +193,12 @@ pub enum CausesError {
 impl CausesError {
     /// True for diagnostics that do not stop compilation.
     pub fn is_warning(&self) -> bool {
-        matches!(self, CausesError::TooManyOrders { .. } | CausesError::TooManyNullable { .. })
+        matches!(
+            self,
+            CausesError::TooManyOrders { .. }
+                | CausesError::TooManyNullable { .. }
+                | CausesError::UnknownParameter { .. }
+        )
     }
 }
 
@@ -188,6 +213,7 @@ pub struct Compiled {
 
 /// Compiles the CAUSES table of a checked domain.
 pub fn compile(domain: &Domain) -> Compiled {
+    let lenient = domain.language.lenient_parameters();
     let nullable = analysis::nullable(domain);
     let may_be_unknown = analysis::may_be_unknown(domain);
     let mut diagnostics = Vec::new();
@@ -202,10 +228,18 @@ pub fn compile(domain: &Domain) -> Compiled {
             if cut {
                 diagnostics.push(CausesError::TooManyOrders { limit: MAX_ORDERS, span: branch.span });
             }
-            let info = analysis::branch_params(method, branch, &may_be_unknown);
+            let info = analysis::branch_params(method, branch, &may_be_unknown, lenient);
             // A branch without subtasks yields no entry: EXPLAIN only ever checks it as an
             // empty decomposition, with the parameters its caller already knows.
             let explained = !orders.iter().all(|o| o.is_empty());
+            for &v in info.lenient.iter().filter(|_| explained) {
+                diagnostics.push(CausesError::UnknownParameter {
+                    task: domain.tasks[method.task.index()].name.to_string(),
+                    param: method.vars.names[v.0 as usize].to_string(),
+                    language: domain.language.name(),
+                    span: method.vars.spans[v.0 as usize],
+                });
+            }
             for &v in info.missing.iter().filter(|_| explained) {
                 diagnostics.push(CausesError::UnfixedParameter {
                     task: domain.tasks[method.task.index()].name.to_string(),

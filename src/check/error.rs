@@ -276,11 +276,112 @@ pub enum CheckError {
         #[label("again here")]
         span: Span,
     },
+    /// A subtask no operator or method defines, in a SHOP2 file (SHOP's reading: a warning).
+    #[error("no operator or method defines `{name}`; the branch fails where it is reached")]
+    #[diagnostic(
+        code(htnc::check::undefined_task),
+        severity(Warning),
+        help("SHOP2 accepts this; define the task, or remove the branch if it is never meant to apply")
+    )]
+    UndefinedTask {
+        /// The task.
+        name: String,
+        /// Its first use.
+        #[label("never defined")]
+        span: Span,
+    },
+    /// An HDDL name that is both an action and a compound task.
+    #[error("`{name}` is both an action and a compound task")]
+    #[diagnostic(
+        code(htnc::check::task_kind_clash),
+        help("actions and compound tasks share one namespace; rename one")
+    )]
+    TaskKindClash {
+        /// The name.
+        name: String,
+        /// The second definition.
+        #[label(primary, "defined again here")]
+        span: Span,
+        /// The first.
+        #[label("first defined here")]
+        first: Span,
+    },
+    /// A type among its own ancestors.
+    #[error("type `{name}` is its own ancestor")]
+    #[diagnostic(code(htnc::check::type_cycle), help("the `:types` declarations must form a hierarchy without cycles"))]
+    TypeCycle {
+        /// The type.
+        name: String,
+        /// Its declaration.
+        #[label("declared here")]
+        span: Span,
+    },
+    /// Ordering constraints that contradict each other.
+    #[error("these ordering constraints form a cycle")]
+    #[diagnostic(code(htnc::check::ordering_cycle), help("no order of the subtasks satisfies them all; remove one"))]
+    OrderingCycle {
+        /// A constraint on the cycle.
+        #[label("on a cycle")]
+        span: Span,
+    },
+    /// An object of a type the domain does not declare.
+    #[error("type `{name}` is not a type of domain `{domain}`")]
+    #[diagnostic(code(htnc::check::unknown_type))]
+    UnknownType {
+        /// The type.
+        name: String,
+        /// The domain.
+        domain: String,
+        /// Where.
+        #[label("unknown type")]
+        span: Span,
+        /// A suggestion.
+        #[help]
+        help: String,
+    },
+    /// A goal or constraint of a problem about a predicate its domain does not have.
+    #[error("predicate `{name}/{arity}` is not a predicate of domain `{domain}`")]
+    #[diagnostic(code(htnc::check::unknown_predicate), help("declare it in the domain's `:predicates`"))]
+    UnknownPredicate {
+        /// The predicate.
+        name: String,
+        /// Its arity here.
+        arity: usize,
+        /// The domain.
+        domain: String,
+        /// Where.
+        #[label("not in the domain")]
+        span: Span,
+    },
+    /// An HDDL problem naming a domain other than the one given (IPC files do this).
+    #[error("problem `{problem}` says it is for domain `{named}`; checking it against `{domain}`, the domain given")]
+    #[diagnostic(
+        code(htnc::check::problem_domain_name),
+        severity(Warning),
+        help("HDDL problems of the IPC sometimes name another domain; correct `(:domain …)` to silence this")
+    )]
+    ProblemDomainName {
+        /// The problem.
+        problem: String,
+        /// The domain it names.
+        named: String,
+        /// The domain used.
+        domain: String,
+        /// The `(:domain …)` name.
+        #[label("names `{named}`")]
+        span: Span,
+    },
 }
 
 impl CheckError {
     /// True for diagnostics that do not stop compilation.
     pub fn is_warning(&self) -> bool {
-        matches!(self, CheckError::UndefinedPredicate { .. } | CheckError::StatePredicates { .. })
+        matches!(
+            self,
+            CheckError::UndefinedPredicate { .. }
+                | CheckError::StatePredicates { .. }
+                | CheckError::UndefinedTask { .. }
+                | CheckError::ProblemDomainName { .. }
+        )
     }
 }

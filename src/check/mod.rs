@@ -1,11 +1,15 @@
 //! The check stage: AST → checked IR, collecting every semantic diagnostic of a file.
 
+mod cond;
 mod error;
 mod lower;
 mod network;
+mod problem;
+mod types;
 
 pub use error::CheckError;
-pub use lower::{lower, lower_problem};
+pub use lower::lower;
+pub use problem::lower_problem;
 
 use crate::ir::Domain;
 

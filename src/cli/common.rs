@@ -6,6 +6,8 @@ use std::time::Duration;
 
 use htnc::diagnostics::{Style, render};
 use htnc::explain::{ObservationError, Observations};
+use htnc::ir::Fact;
+use htnc::pipeline::LoadedProblem;
 use htnc::{CompiledDomain, Hooks, Loaded, Source};
 
 use super::CliError;
@@ -59,9 +61,37 @@ pub fn report(loaded: &Loaded, notes: bool) -> bool {
     }
     loaded.has_errors()
 }
+/// The problem of a file to work on: the one named, or the file's only one.
+pub fn choose_problem<'l>(loaded: &'l Loaded, file: &Path, name: Option<&str>) -> Result<&'l LoadedProblem, CliError> {
+    let from_file: Vec<&LoadedProblem> = loaded.problems_from(&file.display().to_string()).collect();
+    let chosen = match name {
+        Some(n) => from_file.iter().find(|p| p.problem.name.as_str() == htnc::syntax::canonical(n)),
+        None if from_file.len() == 1 => from_file.first(),
+        None if from_file.is_empty() => None,
+        None => {
+            let names: Vec<String> = from_file.iter().map(|p| p.problem.name.to_string()).collect();
+            return Err(CliError::Usage(format!(
+                "{} holds {} problems ({}); choose one with --name",
+                file.display(),
+                names.len(),
+                names.join(", ")
+            )));
+        }
+    };
+    chosen.copied().ok_or_else(|| CliError::Usage(format!("no such problem in {}", file.display())))
+}
+
 /// Loads one domain file; `None` when its diagnostics (printed) include an error.
 pub fn load_domain(path: &Path) -> Result<Option<Loaded>, CliError> {
-    let loaded = load(&[path.to_path_buf()])?;
+    load_domain_with(path, None)
+}
+
+/// Loads a domain file, and a problem file with it if given; `None` when the diagnostics
+/// (printed) include an error.
+pub fn load_domain_with(path: &Path, problem: Option<&Path>) -> Result<Option<Loaded>, CliError> {
+    let mut paths = vec![path.to_path_buf()];
+    paths.extend(problem.map(Path::to_path_buf));
+    let loaded = load(&paths)?;
     if report(&loaded, false) {
         return Ok(None);
     }
@@ -72,9 +102,14 @@ pub fn load_domain(path: &Path) -> Result<Option<Loaded>, CliError> {
 }
 
 /// Reads observations for a domain; `None` when the file's diagnostics (printed) stop it.
-pub fn read_observations(loaded: &Loaded, d: &CompiledDomain, path: &Path) -> Result<Option<Observations>, CliError> {
+pub fn read_observations(
+    loaded: &Loaded,
+    d: &CompiledDomain,
+    path: &Path,
+    background: &[Fact],
+) -> Result<Option<Observations>, CliError> {
     let source = read(path)?;
-    match htnc::explain::observations::read(&source, &d.domain) {
+    match htnc::explain::observations::read_in(&source, &d.domain, background) {
         Ok(obs) => Ok(Some(obs)),
         Err(errors) => {
             for e in &errors {

@@ -33,13 +33,28 @@ pub struct Explain {
     /// Stop after this many seconds and report what was found.
     #[arg(long, value_name = "S", value_parser = common::seconds)]
     timeout: Option<Duration>,
+    /// A problem whose initial state (with its objects' HDDL types) the observations start from,
+    /// before their own `init` facts.
+    #[arg(long, value_name = "FILE")]
+    problem: Option<PathBuf>,
+    /// Which problem of --problem's file, when it holds several.
+    #[arg(long, requires = "problem")]
+    name: Option<String>,
 }
 
 impl Explain {
     pub fn run(self) -> Result<ExitCode, CliError> {
-        let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
-        let d = &loaded.domains[0];
-        let Some(obs) = common::read_observations(&loaded, d, &self.observations)? else {
+        let Some(loaded) = common::load_domain_with(&self.domain, self.problem.as_deref())? else {
+            return Ok(ExitCode::from(1));
+        };
+        let (d, background) = match &self.problem {
+            Some(file) => {
+                let p = common::choose_problem(&loaded, file, self.name.as_deref())?;
+                (&loaded.domains[p.domain], p.problem.facts.as_slice())
+            }
+            None => (&loaded.domains[0], &[][..]),
+        };
+        let Some(obs) = common::read_observations(&loaded, d, &self.observations, background)? else {
             return Ok(ExitCode::from(1));
         };
         let options = Options {

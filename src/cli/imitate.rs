@@ -128,7 +128,7 @@ impl Imitate {
     pub fn run(self) -> Result<ExitCode, CliError> {
         let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
         let d = &loaded.domains[0];
-        let Some(obs) = common::read_observations(&loaded, d, &self.demo)? else { return Ok(ExitCode::from(1)) };
+        let Some(obs) = common::read_observations(&loaded, d, &self.demo, &[])? else { return Ok(ExitCode::from(1)) };
         let profile = or_exit!(profile(self.profile.as_deref(), Some(&self.domain))?);
         let demo = or_exit!(demo_scene(&common::read(&self.demo)?, self.demo_scene.as_deref(), &profile)?);
         let scene = or_exit!(read_scene(&self.scene, &profile)?);
@@ -152,7 +152,7 @@ impl Learn {
     pub fn run(self) -> Result<ExitCode, CliError> {
         let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
         let d = &loaded.domains[0];
-        let Some(obs) = common::read_observations(&loaded, d, &self.demo)? else { return Ok(ExitCode::from(1)) };
+        let Some(obs) = common::read_observations(&loaded, d, &self.demo, &[])? else { return Ok(ExitCode::from(1)) };
         let profile = or_exit!(profile(self.profile.as_deref(), Some(&self.domain))?);
         let text = match imitation::learn(d, &loaded.sources[d.source].text, &obs, &self.name, &profile) {
             Ok(t) => t,

@@ -5,10 +5,12 @@ mod common;
 mod compile;
 mod eval;
 mod explain;
+mod export;
 mod generate;
 mod hooks;
 mod imitate;
 mod plan;
+mod verify;
 
 use std::process::ExitCode;
 
@@ -32,6 +34,8 @@ enum Command {
     Eval(eval::Eval),
     /// Explain observed actions: top-level covers pruned by parsimony.
     Explain(explain::Explain),
+    /// Export a domain and its problems to HDDL, for other planners.
+    Export(export::Export),
     /// Plan a problem (SHOP2 semantics).
     Plan(plan::Plan),
     /// Generate a plan-recognition corpus (JSON lines) by random planning.
@@ -44,6 +48,8 @@ enum Command {
     Learn(imitate::Learn),
     /// Print a SMILE demonstration's initial scene, or a random new scene like it (--seed).
     Scene(imitate::SceneCmd),
+    /// Check a plan (IPC format or htnc's JSON) against a problem.
+    Verify(verify::Verify),
 }
 
 /// A failure that is not a diagnostic of the input (unreadable file, bad output path).
@@ -70,12 +76,14 @@ impl Cli {
             Command::Compile(c) => c.run(),
             Command::Eval(c) => c.run(),
             Command::Explain(c) => c.run(),
+            Command::Export(c) => c.run(),
             Command::Plan(c) => c.run(),
             Command::Generate(c) => c.run(),
             Command::Hooks(c) => c.run(),
             Command::Imitate(c) => c.run(),
             Command::Learn(c) => c.run(),
             Command::Scene(c) => c.run(),
+            Command::Verify(c) => c.run(),
         }
     }
 }

@@ -5,12 +5,11 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use htnc::diagnostics::render;
-use htnc::logic::State;
 use htnc::output::plan::View;
 use htnc::planner::{self, Options};
 
 use super::CliError;
-use super::common::{self, Format};
+use super::common;
 
 /// Plan a problem with SHOP2 semantics.
 #[derive(clap::Args)]
@@ -40,9 +39,22 @@ pub struct Plan {
     /// Also print each plan's final state.
     #[arg(long)]
     final_state: bool,
-    /// Output format.
+    /// Output format (`ipc`: the IPC 2020 HTN plan format, one block per plan).
     #[arg(long, value_enum, default_value = "text")]
-    format: Format,
+    format: PlanFormat,
+}
+
+/// Output formats of plans.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum PlanFormat {
+    /// Readable text.
+    Text,
+    /// JSON.
+    Json,
+    /// Graphviz DOT.
+    Dot,
+    /// The IPC 2020 HTN plan format, as pandaPIparser's verifier reads it.
+    Ipc,
 }
 
 impl Plan {
@@ -54,23 +66,7 @@ impl Plan {
         if common::report(&loaded, false) {
             return Ok(ExitCode::from(1));
         }
-        let from_file: Vec<_> = loaded.problems_from(&self.problem.display().to_string()).collect();
-        let chosen = match &self.name {
-            Some(n) => from_file.iter().find(|p| p.problem.name.as_str() == htnc::syntax::canonical(n)),
-            None if from_file.len() == 1 => from_file.first(),
-            None => {
-                let names: Vec<String> = from_file.iter().map(|p| p.problem.name.to_string()).collect();
-                return Err(CliError::Usage(format!(
-                    "{} holds {} problems ({}); choose one with --name",
-                    self.problem.display(),
-                    names.len(),
-                    names.join(", ")
-                )));
-            }
-        };
-        let Some(p) = chosen else {
-            return Err(CliError::Usage(format!("no such problem in {}", self.problem.display())));
-        };
+        let p = common::choose_problem(&loaded, &self.problem, self.name.as_deref())?;
         let d = &loaded.domains[p.domain];
         let options = Options {
             plans: self.all.unwrap_or(1),
@@ -80,8 +76,7 @@ impl Plan {
             final_state: self.final_state,
             prefer: None,
         };
-        let init = State::from_facts(&d.domain, &p.problem.facts);
-        let outcome = match planner::plan(&d.domain, init, &p.problem.tasks, &options) {
+        let outcome = match planner::plan_problem(&d.domain, &p.problem, &options) {
             Ok(o) => o,
             Err(e) => {
                 eprint!("{}", render(&e, &loaded.sources[d.source], common::style()));
@@ -90,9 +85,20 @@ impl Plan {
         };
         let view = View { domain: &d.domain, problem: p.problem.name.as_str(), outcome: &outcome };
         let out = match self.format {
-            Format::Text => view.text(),
-            Format::Json => common::json(&view.json()),
-            Format::Dot => view.dot(),
+            PlanFormat::Text => view.text(),
+            PlanFormat::Json => common::json(&view.json()),
+            PlanFormat::Dot => view.dot(),
+            PlanFormat::Ipc if outcome.plans.is_empty() => {
+                eprint!("{}", view.text());
+                return Ok(ExitCode::from(1));
+            }
+            PlanFormat::Ipc => match htnc::output::ipc::plans(&d.domain, &p.problem, &outcome.plans) {
+                Ok(text) => text,
+                Err(e) => {
+                    eprint!("{}", render(&e, &loaded.sources[d.source], common::style()));
+                    return Ok(ExitCode::from(1));
+                }
+            },
         };
         common::print(&out)?;
         Ok(if outcome.plans.is_empty() { ExitCode::from(1) } else { ExitCode::SUCCESS })

@@ -72,24 +72,7 @@ fn args(step: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) ->
     // The arguments as a task without a name: reuse the task reader on `["", ARG…]`.
     let mut task = vec![serde_json::Value::String(String::new())];
     task.extend(items.as_array().into_iter().flatten().cloned());
-    shapes.task_with(&serde_json::Value::Array(task), &at.key("args"), value).map(|(_, a)| a)
-}
-
-/// An argument: a non-empty array of equally long arrays of numbers (a rotation R, a
-/// translation t) becomes a matrix; anything else converts as usual.
-pub(crate) fn value(json: &serde_json::Value) -> Result<Value, crate::ir::JsonValueError> {
-    let rows: Option<Vec<Vec<f64>>> = json.as_array().filter(|r| !r.is_empty()).and_then(|rows| {
-        rows.iter()
-            .map(|r| r.as_array().filter(|r| !r.is_empty()).and_then(|r| r.iter().map(|x| x.as_f64()).collect()))
-            .collect()
-    });
-    match rows {
-        Some(rows) if rows.iter().all(|r| r.len() == rows[0].len()) => {
-            let m = nalgebra::DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j]);
-            Ok(Value::Matrix(std::sync::Arc::new(m)))
-        }
-        _ => Value::from_json(json),
-    }
+    shapes.task_with(&serde_json::Value::Array(task), &at.key("args"), Value::from_json_with_matrices).map(|(_, a)| a)
 }
 
 fn name(step: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> Option<String> {
@@ -101,7 +84,7 @@ fn name(step: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) ->
 
 /// The observations of a demonstration, with its given states (errors without spans).
 pub fn observations(json: &serde_json::Value, domain: &Domain) -> Result<Observations, Vec<ObservationError>> {
-    read(json, domain, &Locator::none())
+    read(json, domain, &Locator::none(), &[])
 }
 
 /// The observations of a demonstration, every shape error collected and located.
@@ -109,6 +92,7 @@ pub(crate) fn read(
     json: &serde_json::Value,
     domain: &Domain,
     locator: &Locator<'_>,
+    background: &[Fact],
 ) -> Result<Observations, Vec<ObservationError>> {
     let mut shapes = Shapes::new(locator, STEP_HELP);
     let at = JsonPath::root().key("steps");
@@ -130,7 +114,12 @@ pub(crate) fn read(
         );
     }
     match given.into_iter().collect::<Option<Vec<Step>>>() {
-        Some(steps) if shapes.errors.is_empty() => with_states(domain, steps),
+        Some(steps) if shapes.errors.is_empty() => {
+            let steps = steps
+                .into_iter()
+                .map(|(facts, action)| (super::observations::with_background(background, facts), action));
+            with_states(domain, steps.collect())
+        }
         _ => Err(shapes.errors),
     }
 }

@@ -229,7 +229,7 @@ impl Generator {
                 Arg::IdOf { id_of } => out.push(Value::sym(&self.first(id_of).unwrap_or_default())),
                 Arg::Each { .. } => out.push(Value::sym(each.unwrap_or_default())),
                 Arg::Value(v) => {
-                    out.push(crate::explain::smile::value(v).unwrap_or_else(|_| Value::sym(&v.to_string())))
+                    out.push(Value::from_json_with_matrices(v).unwrap_or_else(|_| Value::sym(&v.to_string())))
                 }
             }
         }

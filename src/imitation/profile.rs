@@ -80,7 +80,7 @@ impl Default for Agents {
 impl Agents {
     /// The value actions use for each agent, in order.
     pub fn values(&self) -> Vec<Value> {
-        self.names.iter().filter_map(|(_, v)| crate::explain::smile::value(v).ok()).collect()
+        self.names.iter().filter_map(|(_, v)| Value::from_json_with_matrices(v).ok()).collect()
     }
 
     /// The value of the agent of this name.
@@ -89,7 +89,7 @@ impl Agents {
         self.names
             .iter()
             .find(|(n, _)| crate::source::canonical(n) == name)
-            .and_then(|(_, v)| crate::explain::smile::value(v).ok())
+            .and_then(|(_, v)| Value::from_json_with_matrices(v).ok())
     }
 }
 

@@ -18,7 +18,6 @@ use serde::{Deserialize, Serialize};
 use super::ImitationError;
 pub use super::pose::Pose;
 use super::profile::Profile;
-use crate::explain::smile;
 use crate::ir::{Fact, Symbol, Value};
 use crate::json::{JsonPath, Locator};
 use crate::source::{Span, canonical};
@@ -112,7 +111,11 @@ impl TryFrom<Vec<serde_json::Value>> for Relation {
         let Some(pred) = items.first().and_then(|n| n.as_str()) else {
             return Err("a relation is [PREDICATE, ARG…] with a predicate name first".to_string());
         };
-        let args = items[1..].iter().map(smile::value).collect::<Result<_, _>>().map_err(|e| e.to_string())?;
+        let args = items[1..]
+            .iter()
+            .map(Value::from_json_with_matrices)
+            .collect::<Result<_, _>>()
+            .map_err(|e| e.to_string())?;
         Ok(Relation::new(pred, args))
     }
 }

@@ -4,6 +4,7 @@
 //! with compiled preconditions and subtask templates; per primitive, its operator. Spans stay
 //! on items for diagnostics only; nothing here refers to the AST.
 
+pub mod names;
 mod network;
 pub mod print;
 mod symbol;
@@ -19,7 +20,7 @@ pub use symbol::Symbol;
 pub use value::{JsonValueError, Value};
 
 use crate::hooks::Hook;
-use crate::source::Span;
+use crate::source::{Language, Span};
 
 macro_rules! id {
     ($(#[$doc:meta] $name:ident),*) => {$(
@@ -240,11 +241,55 @@ pub struct Axiom {
     pub span: Span,
 }
 
+/// HDDL's types: each type's ancestors, and the domain's typed constants. Objects of a type
+/// satisfy `(:type OBJECT T)` for T and each ancestor (`source::TYPE_PREDICATE`).
+#[derive(Clone, Debug, Default)]
+pub struct Types {
+    /// Per declared type (and `object`): itself and its ancestors, nearest first.
+    pub ancestors: FxHashMap<Symbol, Box<[Symbol]>>,
+    /// The domain's constants with their types, in declaration order.
+    pub constants: Vec<(Symbol, Symbol)>,
+}
+
+impl Types {
+    /// Whether the domain declares types (it was read from HDDL).
+    pub fn is_empty(&self) -> bool {
+        self.ancestors.is_empty()
+    }
+}
+
+/// How a case-preserving file spells names whose canonical form is lower case (only those
+/// that differ): plans in the IPC format use these spellings.
+#[derive(Clone, Debug, Default)]
+pub struct Spelling {
+    /// Task names.
+    pub tasks: FxHashMap<Symbol, Arc<str>>,
+    /// Method (branch label) names.
+    pub methods: FxHashMap<Symbol, Arc<str>>,
+    /// Objects and constants.
+    pub objects: FxHashMap<Symbol, Arc<str>>,
+}
+
+/// A condition with variables of its own: a problem's goal, or what its parameters satisfy.
+#[derive(Clone, Debug)]
+pub struct Clause {
+    /// Its variables.
+    pub vars: Vars,
+    /// The condition.
+    pub cond: Cond,
+}
+
 /// A checked domain: the planner table and everything the backends need.
 #[derive(Clone, Debug)]
 pub struct Domain {
     /// Its name.
     pub name: Symbol,
+    /// The language of its file.
+    pub language: Language,
+    /// HDDL's types (empty for other languages).
+    pub types: Types,
+    /// The file's spelling of names.
+    pub spelling: Spelling,
     /// Tasks by id.
     pub tasks: Vec<Task>,
     /// Predicates by id.
@@ -284,6 +329,12 @@ impl Domain {
         }
     }
 
+    /// How the domain's file spells a task's name.
+    pub fn task_spelling(&self, task: TaskId) -> &str {
+        let name = self.tasks[task.index()].name;
+        self.spelling.tasks.get(&name).map_or(name.as_str(), |s| s)
+    }
+
     /// A branch's label, or `NAME-M.B` (1-based) when the source gives none.
     pub fn branch_label(&self, method: MethodId, branch: usize) -> String {
         let m = &self.methods[method.index()];
@@ -321,8 +372,22 @@ pub struct GroundTask {
 pub struct Problem {
     /// Its name.
     pub name: Symbol,
-    /// The initial state, in order.
+    /// The initial state, in order (for HDDL, the objects' types first).
     pub facts: Vec<Fact>,
-    /// The task network (terms are constants).
+    /// The task network: its terms are constants, or variables of `bindings`.
     pub tasks: Network,
+    /// HDDL `:htn :parameters`: the variables of the network and what they satisfy in the
+    /// initial state (any satisfier will do).
+    pub bindings: Option<Clause>,
+    /// HDDL `:goal`: what must hold after the plan.
+    pub goal: Option<Clause>,
+    /// The file's spelling of its objects.
+    pub spelling: FxHashMap<Symbol, Arc<str>>,
+}
+
+impl Problem {
+    /// A problem of an initial state and a ground network, with no goal.
+    pub fn new(name: Symbol, facts: Vec<Fact>, tasks: Network) -> Problem {
+        Problem { name, facts, tasks, bindings: None, goal: None, spelling: FxHashMap::default() }
+    }
 }

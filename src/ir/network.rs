@@ -153,6 +153,27 @@ impl Network {
             && self.edges.iter().enumerate().all(|(i, &(a, b))| a as usize == i && b as usize == i + 1)
     }
 
+    /// The one order of the tasks the constraints allow, when they order every pair (a total
+    /// order, whatever the declaration order); `None` otherwise.
+    pub fn total_order(&self) -> Option<Vec<usize>> {
+        let mut preds = self.predecessor_counts();
+        let mut ready: Vec<usize> = (0..self.tasks.len()).filter(|&i| preds[i] == 0).collect();
+        let mut order = Vec::with_capacity(self.tasks.len());
+        while let Some(i) = ready.pop() {
+            if !ready.is_empty() {
+                return None;
+            }
+            order.push(i);
+            for s in self.successors(i) {
+                preds[s] -= 1;
+                if preds[s] == 0 {
+                    ready.push(s);
+                }
+            }
+        }
+        Some(order)
+    }
+
     /// Every total order of the tasks that respects the constraints, up to `limit` orders, in
     /// lexicographic order of positions (the first is the declaration order when it is
     /// allowed). Returns the orders and whether the limit cut any off.

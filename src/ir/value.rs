@@ -200,4 +200,22 @@ impl Value {
             serde_json::Value::Object(_) => return Err(JsonValueError::Unsupported("an object")),
         })
     }
+
+    /// Converts JSON as `from_json` does, except that a non-empty array of equally long,
+    /// non-empty arrays of numbers (SMILE's rotations and translations, htnc's own output of
+    /// matrices) becomes a matrix.
+    pub fn from_json_with_matrices(json: &serde_json::Value) -> Result<Value, JsonValueError> {
+        let rows: Option<Vec<Vec<f64>>> = json.as_array().filter(|r| !r.is_empty()).and_then(|rows| {
+            rows.iter()
+                .map(|r| r.as_array().filter(|r| !r.is_empty()).and_then(|r| r.iter().map(|x| x.as_f64()).collect()))
+                .collect()
+        });
+        match rows {
+            Some(rows) if rows.iter().all(|r| r.len() == rows[0].len()) => {
+                let m = nalgebra::DMatrix::from_fn(rows.len(), rows[0].len(), |i, j| rows[i][j]);
+                Ok(Value::Matrix(Arc::new(m)))
+            }
+            _ => Value::from_json(json),
+        }
+    }
 }

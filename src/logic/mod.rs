@@ -2,12 +2,13 @@
 
 mod env;
 mod eval;
+pub mod instance;
 mod operator;
 mod state;
 
 pub use env::{Env, Mark};
 pub use eval::{Evaluator, Flow, MAX_AXIOM_DEPTH, Stop};
-pub use operator::{Effects, Undo, effects, failing_conjunct};
+pub use operator::{Effects, Undo, effects, failing_conjunct, failing_literal};
 pub use state::State;
 
 use miette::Diagnostic;

@@ -92,6 +92,30 @@ pub fn failing_conjunct(
     Ok(None)
 }
 
+/// The first failing literal of an operator's precondition, printed, with the head's
+/// bindings (`(at ?x)` with `?x = a`), to say why an action does not apply.
+pub fn failing_literal(domain: &Domain, state: &State, op: OperatorId, args: &[Value]) -> Result<String, EvalError> {
+    let operator = &domain.operators[op.index()];
+    let printer = crate::ir::print::Printer { domain, vars: &operator.vars };
+    let literal = match failing_conjunct(domain, state, op, args)? {
+        Some(i) => match &operator.pre {
+            crate::ir::Cond::And(items) => printer.cond(&items[i]),
+            other => printer.cond(other),
+        },
+        None => printer.cond(&operator.pre),
+    };
+    let bindings: Vec<String> = operator
+        .head
+        .iter()
+        .zip(args)
+        .filter_map(|(t, v)| match t {
+            crate::ir::Term::Var(var) => Some(format!("?{} = {v}", operator.vars.names[var.0 as usize])),
+            _ => None,
+        })
+        .collect();
+    Ok(if bindings.is_empty() { literal } else { format!("{literal}` with `{}", bindings.join(", ")) })
+}
+
 impl State {
     /// Applies effects: deletes, then adds. Returns what to undo.
     pub fn apply(&mut self, effects: &Effects) -> Undo {

@@ -1,7 +1,10 @@
-//! The output stage: text, JSON and DOT renderings of compiled tables and results.
+//! The output stage: text, JSON, DOT and IPC renderings of compiled tables and results, and
+//! domains exported to HDDL.
 
 pub mod explanation;
+pub mod hddl;
 pub mod imitation;
+pub mod ipc;
 pub mod plan;
 pub mod tables;
 pub mod trees;

@@ -93,6 +93,7 @@ impl View<'_> {
                     Reason::NotApplicable => "its operator's precondition does not hold",
                     Reason::NoMethod => "no branch of any of its methods applies",
                     Reason::DepthLimit => "the depth limit was reached",
+                    Reason::GoalNotReached => "every task was accomplished, but the goal does not hold at the end",
                 };
                 format!(
                     "{what}: top-level task {} could not be decomposed\ndeepest point: after {} action(s), {} failed: {reason}\n",

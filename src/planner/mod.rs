@@ -18,7 +18,7 @@ use miette::Diagnostic;
 use thiserror::Error;
 
 use crate::deadline::Deadline;
-use crate::ir::{Domain, Fact, GroundTask, Network};
+use crate::ir::{Domain, Fact, GroundTask, Network, Problem};
 use crate::logic::{Env, EvalError, Evaluator, State};
 use crate::tree::Tree;
 
@@ -99,6 +99,8 @@ pub enum Reason {
     NoMethod,
     /// The depth limit was reached.
     DepthLimit,
+    /// Every task was accomplished, but the problem's goal does not hold at the end.
+    GoalNotReached,
 }
 
 /// The deepest point the search reached without a plan.
@@ -145,12 +147,70 @@ pub fn plan(domain: &Domain, init: State, tasks: &Network, options: &Options) ->
     let started = Instant::now();
     let eval_state = State::new(domain);
     let eval = Evaluator::new(domain, &eval_state);
-    let env = Env::new();
-    let roots = reductions::ground_all(&eval, &env, 0, tasks.tasks())?;
-    let root = GroundTask { task: crate::ir::TaskId(u32::MAX), args: Box::new([]) };
-    let agenda = agenda::Agenda::new(root, roots, tasks);
-    let mut search = search::Search::new(domain, init, agenda, options, Deadline::after(started, options.timeout));
+    let roots = reductions::ground_all(&eval, &Env::new(), 0, tasks.tasks())?;
+    let deadline = Deadline::after(started, options.timeout);
+    let mut search = search::Search::new(domain, init, roots, tasks, None, options, deadline);
     let halted = search.run().err();
+    finish(search, halted, started)
+}
+
+/// Plans a problem: its network from its initial state, so that its goal holds at the end.
+/// When the network has parameters (HDDL's `:htn :parameters`), each satisfier of their
+/// bindings in the initial state is tried in turn until one has a plan.
+pub fn plan_problem(domain: &Domain, problem: &Problem, options: &Options) -> Result<Outcome, PlanError> {
+    let started = Instant::now();
+    let deadline = Deadline::after(started, options.timeout);
+    let init = State::from_facts(domain, &problem.facts);
+    let goal = problem.goal.as_ref();
+    let Some(bindings) = &problem.bindings else {
+        let eval = Evaluator::new(domain, &init);
+        let roots = reductions::ground_all(&eval, &Env::new(), 0, problem.tasks.tasks())?;
+        let mut search = search::Search::new(domain, init.clone(), roots, &problem.tasks, goal, options, deadline);
+        let halted = search.run().err();
+        return finish(search, halted, started);
+    };
+    let eval = Evaluator::new(domain, &init);
+    let mut env = Env::new();
+    let base = env.push_frame(bindings.vars.len());
+    let mut last: Option<Outcome> = None;
+    let mut error = None;
+    let flow = eval.satisfy(&mut env, &bindings.cond, base, &mut |env| {
+        let roots = match reductions::ground_all(&eval, env, base, problem.tasks.tasks()) {
+            Ok(r) => r,
+            Err(e) => return crate::logic::Stop::fail(e),
+        };
+        let mut search = search::Search::new(domain, init.clone(), roots, &problem.tasks, goal, options, deadline);
+        let halted = search.run().err();
+        match finish(search, halted, started) {
+            Ok(outcome) => {
+                let done = matches!(outcome.status, Status::Found | Status::TimedOut);
+                last = Some(outcome);
+                if done {
+                    std::ops::ControlFlow::Break(crate::logic::Stop::Done)
+                } else {
+                    std::ops::ControlFlow::Continue(())
+                }
+            }
+            Err(e) => {
+                error = Some(e);
+                std::ops::ControlFlow::Break(crate::logic::Stop::Done)
+            }
+        }
+    });
+    if let std::ops::ControlFlow::Break(crate::logic::Stop::Error(e)) = flow {
+        return Err((*e).into());
+    }
+    if let Some(e) = error {
+        return Err(e);
+    }
+    Ok(last.unwrap_or(Outcome { status: Status::NoPlan, plans: Vec::new(), failure: None, elapsed: started.elapsed() }))
+}
+
+fn finish(
+    mut search: search::Search<'_>,
+    halted: Option<search::Halt>,
+    started: Instant,
+) -> Result<Outcome, PlanError> {
     let status = match halted {
         Some(search::Halt::Error(e)) => return Err(e.into()),
         Some(search::Halt::TimedOut) => Status::TimedOut,

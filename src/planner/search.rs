@@ -15,7 +15,7 @@ use super::agenda::{Agenda, Kind, Mark, ROOT};
 use super::reductions::{Reduction, reductions};
 use super::{Failure, Options, Plan, Reason};
 use crate::deadline::Deadline;
-use crate::ir::{Domain, GroundTask, OperatorId, TaskKind};
+use crate::ir::{Clause, Domain, GroundTask, Network, OperatorId, TaskId, TaskKind};
 use crate::logic::{self, Env, EvalError, State, Undo};
 use crate::tree::{Intention, Tree};
 
@@ -42,6 +42,7 @@ pub enum Halt {
 /// The state of one search.
 pub struct Search<'d> {
     domain: &'d Domain,
+    goal: Option<&'d Clause>,
     state: State,
     env: Env,
     agenda: Agenda<'d>,
@@ -70,10 +71,21 @@ enum Step {
 }
 
 impl<'d> Search<'d> {
-    /// A search from `state` for the tasks in `agenda`.
-    pub fn new(domain: &'d Domain, state: State, agenda: Agenda<'d>, options: &'d Options, deadline: Deadline) -> Self {
+    /// A search from `state` for the ground `roots` of `network`, reaching `goal` if given.
+    pub fn new(
+        domain: &'d Domain,
+        state: State,
+        roots: Vec<GroundTask>,
+        network: &'d Network,
+        goal: Option<&'d Clause>,
+        options: &'d Options,
+        deadline: Deadline,
+    ) -> Self {
+        let root = GroundTask { task: TaskId(u32::MAX), args: Box::new([]) };
+        let agenda = Agenda::new(root, roots, network);
         Search {
             domain,
+            goal,
             state,
             env: Env::new(),
             agenda,
@@ -101,6 +113,10 @@ impl<'d> Search<'d> {
             }
             if forward {
                 if self.agenda.is_done() {
+                    if !self.goal_holds()? {
+                        forward = false;
+                        continue;
+                    }
                     self.record();
                     if self.plans.len() >= self.options.plans {
                         return Err(Halt::Enough);
@@ -229,6 +245,24 @@ impl<'d> Search<'d> {
             }
         }
         Ok(false)
+    }
+
+    /// Whether the problem's goal (if any) holds in the current state; when it does not, that
+    /// is the failure to report if it is the deepest.
+    fn goal_holds(&mut self) -> Result<bool, Halt> {
+        let Some(goal) = self.goal else { return Ok(true) };
+        let eval = logic::Evaluator::new(self.domain, &self.state);
+        let base = self.env.push_frame(goal.vars.len());
+        let holds = eval.holds(&mut self.env, &goal.cond, base);
+        self.env.pop_frame(base);
+        let holds = holds.map_err(Halt::Error)?;
+        if !holds {
+            let last = self.agenda.nodes[ROOT as usize].children.clone().last();
+            if let Some(slot) = last {
+                self.fail(slot, Reason::GoalNotReached);
+            }
+        }
+        Ok(holds)
     }
 
     fn fail(&mut self, slot: u32, reason: Reason) {

@@ -1,6 +1,7 @@
-//! The abstract syntax tree of `.htn` files: names are still text, every node has a span.
+//! The abstract syntax tree of `.htn`, SHOP2 and HDDL files: names are still text, every node
+//! has a span.
 
-use crate::source::Span;
+use crate::source::{Language, Span};
 
 /// A parsed file: any number of domains and problems.
 #[derive(Clone, Debug, Default)]
@@ -31,6 +32,46 @@ pub struct Domain {
     pub written_items: usize,
     /// The whole form.
     pub span: Span,
+    /// The language it was written in.
+    pub language: Language,
+    /// What an HDDL domain declares besides its items.
+    pub declarations: Declarations,
+    /// Names whose spelling differs from their canonical form.
+    pub spellings: Spellings,
+}
+
+/// `NAME - TYPE`: an HDDL constant, object or parameter with its type.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Typed {
+    /// The name (for a parameter, the variable's name without `?`).
+    pub name: Name,
+    /// Its type (`object` when none is written).
+    pub ty: Name,
+}
+
+/// What an HDDL domain declares besides its actions and methods.
+#[derive(Clone, Debug, Default)]
+pub struct Declarations {
+    /// `(:types CHILD … - PARENT …)`: each type with a parent it is declared under.
+    pub types: Vec<Typed>,
+    /// `(:constants …)`.
+    pub constants: Vec<Typed>,
+    /// `(:predicates …)`, with their parameters.
+    pub predicates: Vec<Atom>,
+    /// `(:task NAME :parameters …)`: compound tasks (which may have no method).
+    pub tasks: Vec<Atom>,
+}
+
+/// How a case-preserving file (HDDL) spells names whose canonical form is lower case: plans in
+/// the IPC format must use the file's spelling. Each entry is (canonical, as written).
+#[derive(Clone, Debug, Default)]
+pub struct Spellings {
+    /// Task names.
+    pub tasks: Vec<(String, String)>,
+    /// Method names.
+    pub methods: Vec<(String, String)>,
+    /// Objects and constants.
+    pub objects: Vec<(String, String)>,
 }
 
 /// One item of a domain.
@@ -145,6 +186,16 @@ pub enum Network {
     Ordered(Vec<Network>, Span),
     /// `(:unordered …)`: any order, without interleaving the members' subtrees.
     Unordered(Vec<Network>, Span),
+    /// HDDL's `:subtasks` with `:ordering`: tasks and "before" constraints between their
+    /// indices, any partial order.
+    Partial {
+        /// The subtasks, in declaration order.
+        tasks: Vec<Atom>,
+        /// `(before, after)` index pairs, each with the span of its constraint.
+        before: Vec<(usize, usize, Span)>,
+        /// The whole network.
+        span: Span,
+    },
 }
 
 /// `(:operator (!name ?p …) PRE DELETE ADD [COST])`.
@@ -221,4 +272,16 @@ pub struct Problem {
     pub tasks: Network,
     /// The whole form.
     pub span: Span,
+    /// The language it was written in.
+    pub language: Language,
+    /// HDDL `:objects`, each with its type.
+    pub objects: Vec<Typed>,
+    /// HDDL `:htn :parameters`: variables of the initial network, bound by `bindings`.
+    pub params: Vec<Name>,
+    /// What the parameters must satisfy (their types and the `:constraints`).
+    pub bindings: Option<Cond>,
+    /// HDDL `:goal`: a condition that must hold after the plan.
+    pub goal: Option<Cond>,
+    /// Names whose spelling differs from their canonical form.
+    pub spellings: Spellings,
 }

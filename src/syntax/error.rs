@@ -84,4 +84,68 @@ pub enum SyntaxError {
         #[help]
         help: Option<String>,
     },
+    /// A construct of the language that htnc does not read.
+    #[error("htnc does not read {construct}")]
+    #[diagnostic(code(htnc::syntax::unsupported))]
+    Unsupported {
+        /// What it is.
+        construct: String,
+        /// Where.
+        #[label("not supported")]
+        span: Span,
+        /// What to do instead.
+        #[help]
+        help: String,
+    },
+    /// A name used but never declared (an HDDL variable, subtask id or type).
+    #[error("{what} `{name}` is not declared")]
+    #[diagnostic(code(htnc::syntax::undeclared))]
+    Undeclared {
+        /// What kind of name.
+        what: &'static str,
+        /// The name.
+        name: String,
+        /// Where it is used.
+        #[label("used here")]
+        span: Span,
+        /// How to declare it.
+        #[help]
+        help: String,
+    },
+    /// A name declared twice where it must be unique.
+    #[error("{what} `{name}` is declared twice")]
+    #[diagnostic(code(htnc::syntax::duplicate), help("names compare case-insensitively; rename one of them"))]
+    Duplicate {
+        /// What kind of name.
+        what: &'static str,
+        /// The name.
+        name: String,
+        /// The second declaration.
+        #[label(primary, "declared again here")]
+        span: Span,
+        /// The first.
+        #[label("first declared here")]
+        first: Span,
+    },
+    /// One name written with different capitalisations.
+    #[error("`{name}` is also written `{first_spelling}`; htnc reads both as one name")]
+    #[diagnostic(
+        code(htnc::syntax::case_clash),
+        severity(Warning),
+        help(
+            "htnc compares names case-insensitively; plans in the IPC format use the first spelling, `{first_spelling}`"
+        )
+    )]
+    CaseClash {
+        /// This spelling.
+        name: String,
+        /// The spelling seen first.
+        first_spelling: String,
+        /// This occurrence.
+        #[label(primary, "spelled differently here")]
+        span: Span,
+        /// The first occurrence.
+        #[label("first spelled here")]
+        first: Span,
+    },
 }

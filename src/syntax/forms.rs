@@ -3,20 +3,21 @@
 use super::ast::*;
 use super::error::SyntaxError;
 use super::sexp::{Sexp, SexpKind};
+use crate::source::Language;
 
 /// Reads the top-level forms of a file.
-pub fn read_file(sexps: &[Sexp], errors: &mut Vec<SyntaxError>) -> File {
+pub fn read_file(sexps: &[Sexp], language: Language, errors: &mut Vec<SyntaxError>) -> File {
     let mut file = File::default();
     for sexp in sexps {
         let head = sexp.as_list().and_then(|items| items.first()).and_then(Sexp::as_symbol);
         match head {
             Some("defdomain") => {
-                if let Some(d) = read_domain(sexp, errors) {
+                if let Some(d) = read_domain(sexp, language, errors) {
                     file.domains.push(d);
                 }
             }
             Some("defproblem") => {
-                if let Some(p) = read_problem(sexp, errors) {
+                if let Some(p) = read_problem(sexp, language, errors) {
                     file.problems.push(p);
                 }
             }
@@ -63,7 +64,7 @@ fn list_items(sexp: &Sexp) -> Option<&[Sexp]> {
     if is_nil(sexp) { Some(&[]) } else { sexp.as_list() }
 }
 
-fn read_domain(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Domain> {
+fn read_domain(form: &Sexp, language: Language, errors: &mut Vec<SyntaxError>) -> Option<Domain> {
     let items = form.as_list()?;
     let help = "a domain is written `(defdomain NAME (ITEM …))`";
     let Some(name_sexp) = items.get(1) else {
@@ -83,7 +84,15 @@ fn read_domain(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Domain> {
         return None;
     };
     let items = body_items.iter().filter_map(|item| read_item(item, errors)).collect();
-    Some(Domain { name, items, written_items: body_items.len(), span: form.span })
+    Some(Domain {
+        name,
+        items,
+        written_items: body_items.len(),
+        span: form.span,
+        language,
+        declarations: Declarations::default(),
+        spellings: Spellings::default(),
+    })
 }
 
 fn read_item(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Item> {
@@ -300,8 +309,13 @@ fn read_call(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Call> {
     let items = sexp.as_list()?;
     let what = "a hook call `(HOOK ARG …)`";
     let mut items = items;
-    if items.first().and_then(Sexp::as_symbol) == Some("call") {
-        items = &items[1..];
+    match (items.first().and_then(Sexp::as_symbol), items.get(1)) {
+        // SHOP2's `(eval (f ARG …))` evaluates a Lisp call, as `call` does.
+        (Some("eval"), Some(inner)) if items.len() == 2 && inner.as_list().is_some() => {
+            return read_call(inner, errors);
+        }
+        (Some("call"), _) => items = &items[1..],
+        _ => {}
     }
     let Some(first) = items.first() else {
         errors.push(unexpected(what, sexp, Some("name the hook to call")));
@@ -430,7 +444,7 @@ fn read_literal(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Cond> {
                 }
             }
         }
-        Some("call") => Some(Cond::Call(read_call(sexp, errors)?)),
+        Some("call" | "eval") => Some(Cond::Call(read_call(sexp, errors)?)),
         Some(kw) if kw.starts_with(':') => {
             errors.push(SyntaxError::Unexpected {
                 expected: "a literal".to_string(),
@@ -491,7 +505,7 @@ fn read_member(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Network> {
     }
 }
 
-fn read_problem(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Problem> {
+fn read_problem(form: &Sexp, language: Language, errors: &mut Vec<SyntaxError>) -> Option<Problem> {
     let items = form.as_list()?;
     let help = "a problem is written `(defproblem NAME DOMAIN (FACT …) (TASK …))`";
     if items.len() < 5 {
@@ -516,5 +530,17 @@ fn read_problem(form: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Problem> {
         }
     };
     let tasks = read_network(&items[4], errors);
-    Some(Problem { name: problem_name?, domain: domain?, facts: facts?, tasks: tasks?, span: form.span })
+    Some(Problem {
+        name: problem_name?,
+        domain: domain?,
+        facts: facts?,
+        tasks: tasks?,
+        span: form.span,
+        language,
+        objects: Vec::new(),
+        params: Vec::new(),
+        bindings: None,
+        goal: None,
+        spellings: Spellings::default(),
+    })
 }

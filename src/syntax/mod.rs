@@ -1,4 +1,5 @@
-//! The syntax stage: text → s-expressions (pest) → AST with spans.
+//! The syntax stage: text → s-expressions (pest) → AST with spans. HDDL files are read into
+//! the same AST by a reader of their own (`hddl`).
 //!
 //! This module knows nothing about hooks, tasks or backends; it only reads forms. It reports
 //! every error it can and always returns what it understood.
@@ -6,6 +7,7 @@
 pub mod ast;
 mod error;
 mod forms;
+mod hddl;
 mod scan;
 mod sexp;
 
@@ -13,7 +15,7 @@ pub use crate::source::canonical;
 pub use error::SyntaxError;
 pub use sexp::{Sexp, SexpKind};
 
-use crate::source::Source;
+use crate::source::{Language, Source};
 
 /// The result of parsing one source: the forms understood and every syntax error.
 #[derive(Clone, Debug)]
@@ -24,11 +26,15 @@ pub struct Parsed {
     pub errors: Vec<SyntaxError>,
 }
 
-/// Parses a `.htn` source into its AST.
+/// Parses a source into its AST with the reader of its language (`.htn` and SHOP2 forms, or
+/// HDDL).
 pub fn parse(source: &Source) -> Parsed {
     let mut errors = Vec::new();
     let sexps = sexp::parse_sexps(&source.text, &mut errors);
-    let file = forms::read_file(&sexps, &mut errors);
+    let file = match source.language() {
+        Language::Hddl => hddl::read_file(&sexps, &source.text, &mut errors),
+        language => forms::read_file(&sexps, language, &mut errors),
+    };
     errors.sort_by_key(|e| miette::Diagnostic::labels(e).and_then(|mut l| l.next()).map(|l| l.offset()));
     Parsed { file, errors }
 }

@@ -10,7 +10,7 @@ syntax iskeyword @,48-57,_,192-255,33,42,43,45-47,58,60-63
 
 syntax keyword htnDefine defdomain defproblem :operator :method :-
 syntax keyword htnNetwork :ordered :unordered
-syntax keyword htnLogic and or not imply forall equal = assign bound call
+syntax keyword htnLogic and or not imply forall equal = assign bound call eval
 syntax keyword htnConstant nil
 
 syntax match htnIgnored "?_\k*"

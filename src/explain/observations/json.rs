@@ -82,7 +82,7 @@ impl<'a, 'l> Shapes<'a, 'l> {
 
 /// Reads the JSON forms of a document (errors without spans: no text to point into).
 pub fn from_json(json: &serde_json::Value, domain: &Domain) -> Result<Observations, Vec<ObservationError>> {
-    read(json, domain, &Locator::none())
+    read(json, domain, &Locator::none(), &[])
 }
 
 /// Reads the JSON forms, locating errors in the text.
@@ -90,6 +90,7 @@ pub(super) fn read(
     json: &serde_json::Value,
     domain: &Domain,
     locator: &Locator<'_>,
+    background: &[Fact],
 ) -> Result<Observations, Vec<ObservationError>> {
     let mut shapes = Shapes::new(locator, SCHEMA_HELP);
     let root = JsonPath::root();
@@ -97,10 +98,11 @@ pub(super) fn read(
     let mut errors = shapes.errors;
     match read {
         Some(Parts { init: Some(init), actions, states: None }) if errors.is_empty() => {
-            replay(domain, &init, actions.into_iter().flatten().collect())
+            replay(domain, &super::with_background(background, init), actions.into_iter().flatten().collect())
         }
         Some(Parts { actions, states: Some(states), .. }) if errors.is_empty() => {
-            with_states(domain, states.into_iter().flatten().zip(actions.into_iter().flatten()).collect())
+            let states = states.into_iter().flatten().map(|s| super::with_background(background, s));
+            with_states(domain, states.zip(actions.into_iter().flatten()).collect())
         }
         parts => {
             // The actions that could be read are still checked against the domain.

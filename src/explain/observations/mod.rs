@@ -138,8 +138,15 @@ pub enum ObservationError {
 /// of the file that does not depend on another one is reported (all shape errors, every
 /// unknown action); replaying stops at the first action that does not apply.
 pub fn read(source: &Source, domain: &Domain) -> Result<Observations, Vec<ObservationError>> {
+    read_in(source, domain, &[])
+}
+
+/// Reads observations made in a world that also holds `background` facts (a problem's initial
+/// state, with the objects' HDDL types): they come first in the initial state and in every
+/// given state.
+pub fn read_in(source: &Source, domain: &Domain, background: &[Fact]) -> Result<Observations, Vec<ObservationError>> {
     if source.text.trim_start().starts_with('(') || source.text.trim_start().starts_with(';') {
-        return read_sexp(source, domain);
+        return read_sexp(source, domain, background);
     }
     let json: serde_json::Value = serde_json::from_str(&source.text).map_err(|e| {
         let at = offset_of(&source.text, e.line(), e.column());
@@ -147,9 +154,9 @@ pub fn read(source: &Source, domain: &Domain) -> Result<Observations, Vec<Observ
     })?;
     let locator = crate::json::Locator::new(&source.text);
     if super::smile::is_smile(&json) {
-        super::smile::read(&json, domain, &locator)
+        super::smile::read(&json, domain, &locator, background)
     } else {
-        json::read(&json, domain, &locator)
+        json::read(&json, domain, &locator, background)
     }
 }
 
@@ -212,6 +219,14 @@ fn resolve_all<'a>(
     }
 }
 
+/// `background` facts followed by `facts`.
+pub(crate) fn with_background(background: &[Fact], facts: Vec<Fact>) -> Vec<Fact> {
+    if background.is_empty() {
+        return facts;
+    }
+    background.iter().cloned().chain(facts).collect()
+}
+
 /// Computes the states by applying each action's operator from `init`.
 pub fn replay(domain: &Domain, init: &[Fact], actions: Vec<Action>) -> Result<Observations, Vec<ObservationError>> {
     let resolved = resolve_all(domain, actions.iter().enumerate())?;
@@ -227,7 +242,7 @@ pub fn replay(domain: &Domain, init: &[Fact], actions: Vec<Action>) -> Result<Ob
                 states.push(std::mem::replace(&mut state, next));
             }
             None => {
-                let literal = failing_literal(domain, &state, op, &task.args).map_err(eval_err)?;
+                let literal = logic::failing_literal(domain, &state, op, &task.args).map_err(eval_err)?;
                 return Err(vec![ObservationError::NotApplicable {
                     step,
                     action: print::ground(action.0, &action.1),
@@ -241,28 +256,6 @@ pub fn replay(domain: &Domain, init: &[Fact], actions: Vec<Action>) -> Result<Ob
     states.push(state);
     states.iter_mut().for_each(State::freeze);
     Ok(Observations { actions: tasks, states })
-}
-
-fn failing_literal(domain: &Domain, state: &State, op: OperatorId, args: &[Value]) -> Result<String, EvalError> {
-    let operator = &domain.operators[op.index()];
-    let printer = print::Printer { domain, vars: &operator.vars };
-    let literal = match logic::failing_conjunct(domain, state, op, args)? {
-        Some(i) => match &operator.pre {
-            crate::ir::Cond::And(items) => printer.cond(&items[i]),
-            other => printer.cond(other),
-        },
-        None => printer.cond(&operator.pre),
-    };
-    let bindings: Vec<String> = operator
-        .head
-        .iter()
-        .zip(args)
-        .filter_map(|(t, v)| match t {
-            crate::ir::Term::Var(var) => Some(format!("?{} = {v}", operator.vars.names[var.0 as usize])),
-            _ => None,
-        })
-        .collect();
-    Ok(if bindings.is_empty() { literal } else { format!("{literal}` with `{}", bindings.join(", ")) })
 }
 
 /// Uses the given state of each step; the state after the last action is that action's

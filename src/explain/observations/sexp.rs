@@ -7,7 +7,7 @@ use crate::source::{Source, Span};
 use crate::syntax::{self, SyntaxError, ast};
 
 /// Reads the s-expression form `(observations (init FACT…) (actions TASK…))`.
-pub fn read_sexp(source: &Source, domain: &Domain) -> Result<Observations, Vec<ObservationError>> {
+pub fn read_sexp(source: &Source, domain: &Domain, background: &[Fact]) -> Result<Observations, Vec<ObservationError>> {
     let (sexps, syntax_errors) = syntax::parse_sexps(source);
     let mut errors: Vec<SyntaxError> = syntax_errors;
     let form_help = "write `(observations (init FACT …) (actions TASK …))`";
@@ -61,7 +61,7 @@ pub fn read_sexp(source: &Source, domain: &Domain) -> Result<Observations, Vec<O
     if !errors.is_empty() {
         return Err(errors.into_iter().map(ObservationError::Syntax).collect());
     }
-    replay(domain, &init, actions)
+    replay(domain, &super::with_background(background, init), actions)
 }
 
 fn ground(atom: &ast::Atom) -> Option<Box<[Value]>> {
