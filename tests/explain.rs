@@ -244,3 +244,26 @@ fn recursive_nullable_tasks_are_checked_for_emptiness_once() {
     assert_eq!(common::cover_set(&d, &e), set(&[&["(c) [0,1)", "(c) [1,2)"], &["(c) [0,2)"]]));
     assert_eq!(e.counts.top_level, Some(htnc::explain::Count::from(2usize)));
 }
+
+#[test]
+fn a_task_that_needs_itself_to_be_empty_is_not_followed_down() {
+    // The recursive method is tried first and its own first children are `c` again: checking
+    // them one by one, 64 levels deep, would take 3^64 steps.
+    let d = common::compile(
+        "self-nullable.htn",
+        "(defdomain nullable ((:operator (!p) () () ()) (:method (c) () ((c) (c) (c) (!p))) (:method (c) () ())))",
+    );
+    let obs = common::observations(&d, r#"{"actions": [["!p"]]}"#);
+    let options = htnc::explain::Options { parsimony: Parsimony::TopLevel, ..Default::default() };
+    let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
+    assert_eq!(e.status, htnc::explain::Status::Complete);
+    assert_eq!(common::cover_set(&d, &e), set(&[&["(c) [0,1)"]]));
+    let d = common::compile(
+        "self-nullable.htn",
+        "(defdomain nullable ((:operator (!p) () () ()) (:method (c) () ((c) (c) (c))) (:method (c) () ()) (:method (t) () ((c) (!p)))))",
+    );
+    let obs = common::observations(&d, r#"{"actions": [["!p"]]}"#);
+    let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
+    assert_eq!(e.status, htnc::explain::Status::Complete);
+    assert!(common::cover_set(&d, &e).contains(&vec!["(t) [0,1)".to_string()]), "{:?}", common::cover_set(&d, &e));
+}

@@ -1,18 +1,32 @@
 //! Empty decompositions: whether a nullable task decomposes to nothing in a state, as EXPLAIN
 //! checks for the children a CAUSES entry leaves out.
 
+use std::cell::RefCell;
 use std::ops::ControlFlow;
 
-use crate::ir::{Domain, TaskKind, TaskTemplate};
+use crate::ir::{Domain, TaskId, TaskKind, TaskTemplate, Value};
 use crate::logic::{Env, Evaluator, Flow, State, Stop};
 
 /// Nullable tasks nested deeper than this are not followed (a cycle of empty decompositions).
 pub const MAX_EMPTY_DEPTH: usize = 64;
 
+/// The ground tasks being checked, outermost first. A task that needs itself to be empty
+/// has no finite empty decomposition that way: an empty tree that repeats a ground task on a
+/// path can be cut short to the inner one (every node of it is evaluated in the same state).
+pub type Chain = RefCell<Vec<(TaskId, Box<[Value]>)>>;
+
+/// Whether a branch can be empty at all: every child is a task that has an empty
+/// decomposition in some state (`nullable`, from the CAUSES analysis).
+pub fn may_be_empty(children: &[TaskTemplate], nullable: &[bool]) -> bool {
+    children.iter().all(|c| nullable[c.task.index()])
+}
+
 /// Whether a task can decompose to nothing in `state`: some method's first applicable branch
 /// (if-then-else) has a precondition that holds and only children that are empty too.
+#[allow(clippy::too_many_arguments)]
 pub fn empty(
     domain: &Domain,
+    nullable: &[bool],
     state: &State,
     env: &mut Env,
     task: &TaskTemplate,
@@ -20,38 +34,62 @@ pub fn empty(
     depth: usize,
     k: &mut dyn FnMut(&mut Env) -> Flow,
 ) -> Flow {
+    empty_in(&Search { domain, nullable, state, chain: Chain::default() }, env, task, caller, depth, k)
+}
+
+/// What one emptiness check shares down its recursion.
+struct Search<'a> {
+    domain: &'a Domain,
+    nullable: &'a [bool],
+    state: &'a State,
+    chain: Chain,
+}
+
+fn empty_in(
+    s: &Search<'_>,
+    env: &mut Env,
+    task: &TaskTemplate,
+    caller: usize,
+    depth: usize,
+    k: &mut dyn FnMut(&mut Env) -> Flow,
+) -> Flow {
+    let domain = s.domain;
     if depth > MAX_EMPTY_DEPTH || !matches!(domain.tasks[task.task.index()].kind, TaskKind::Compound(_)) {
         return ControlFlow::Continue(());
     }
-    let eval = Evaluator::new(domain, state);
+    let eval = Evaluator::new(domain, s.state);
     // A ground task is empty or not: one way suffices, and looking for more would follow every
     // way a recursive task can be empty (exponentially many).
-    let ground = task.args.iter().all(|a| matches!(eval.try_value(env, a, caller), Ok(Some(_))));
-    if ground {
-        let mut found = false;
-        let flow = ways_empty(domain, state, env, task, caller, depth, &mut |_| {
-            found = true;
-            ControlFlow::Break(Stop::Done)
-        });
-        if let ControlFlow::Break(Stop::Error(e)) = flow {
-            return ControlFlow::Break(Stop::Error(e));
-        }
-        return if found { k(env) } else { ControlFlow::Continue(()) };
+    let args: Option<Box<[Value]>> = task.args.iter().map(|a| eval.try_value(env, a, caller).ok().flatten()).collect();
+    let Some(args) = args else { return ways_empty(s, env, task, caller, depth, k) };
+    let key = (task.task, args);
+    if s.chain.borrow().contains(&key) {
+        return ControlFlow::Continue(());
     }
-    ways_empty(domain, state, env, task, caller, depth, k)
+    s.chain.borrow_mut().push(key);
+    let mut found = false;
+    let flow = ways_empty(s, env, task, caller, depth, &mut |_| {
+        found = true;
+        ControlFlow::Break(Stop::Done)
+    });
+    s.chain.borrow_mut().pop();
+    if let ControlFlow::Break(Stop::Error(e)) = flow {
+        return ControlFlow::Break(Stop::Error(e));
+    }
+    if found { k(env) } else { ControlFlow::Continue(()) }
 }
 
 /// Each way a compound task can be empty, with the caller's variables bound accordingly.
 fn ways_empty(
-    domain: &Domain,
-    state: &State,
+    s: &Search<'_>,
     env: &mut Env,
     task: &TaskTemplate,
     caller: usize,
     depth: usize,
     k: &mut dyn FnMut(&mut Env) -> Flow,
 ) -> Flow {
-    let eval = Evaluator::new(domain, state);
+    let domain = s.domain;
+    let eval = Evaluator::new(domain, s.state);
     for &m in domain.methods_of(task.task) {
         let method = &domain.methods[m.index()];
         let mark = env.mark();
@@ -69,10 +107,19 @@ fn ways_empty(
             for branch in &method.branches {
                 let mut any = false;
                 let children = branch.subtasks.tasks();
+                let possible = may_be_empty(children, s.nullable);
                 flow = eval.satisfy(env, &branch.pre, base, &mut |env| {
                     any = true;
-                    all_empty(domain, state, env, children, base, depth + 1, k)
+                    if !possible {
+                        // The first applicable branch decides; this one cannot be empty.
+                        return ControlFlow::Break(Stop::Done);
+                    }
+                    all_empty(s, env, children, base, depth + 1, k)
                 });
+                if !possible && flow.is_break() && !matches!(flow, ControlFlow::Break(Stop::Error(_))) {
+                    flow = ControlFlow::Continue(());
+                    break;
+                }
                 if flow.is_break() || any {
                     break;
                 }
@@ -86,8 +133,7 @@ fn ways_empty(
 }
 
 fn all_empty(
-    domain: &Domain,
-    state: &State,
+    s: &Search<'_>,
     env: &mut Env,
     tasks: &[TaskTemplate],
     base: usize,
@@ -96,8 +142,6 @@ fn all_empty(
 ) -> Flow {
     match tasks.split_first() {
         None => k(env),
-        Some((first, rest)) => empty(domain, state, env, first, base, depth, &mut |env| {
-            all_empty(domain, state, env, rest, base, depth, k)
-        }),
+        Some((first, rest)) => empty_in(s, env, first, base, depth, &mut |env| all_empty(s, env, rest, base, depth, k)),
     }
 }

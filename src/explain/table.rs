@@ -481,7 +481,7 @@ fn elided(
     let Some((at, template)) = e.elided.get(i) else { return done(env) };
     let position = child_starts.get(*at).copied().unwrap_or(k);
     let state = &cx.obs.states[position];
-    super::empty::empty(cx.domain, state, env, template, base, 0, &mut |env| {
+    super::empty::empty(cx.domain, &cx.causes.nullable, state, env, template, base, 0, &mut |env| {
         elided(cx, env, e, child_starts, k, base, i + 1, done)
     })
 }

@@ -4,7 +4,7 @@
 use std::ops::ControlFlow;
 
 use super::Observations;
-use super::empty::MAX_EMPTY_DEPTH;
+use super::empty::{MAX_EMPTY_DEPTH, may_be_empty};
 use super::table::{NodeId, Table};
 use crate::causes::Causes;
 use crate::ir::{Domain, TaskKind};
@@ -45,7 +45,7 @@ fn subtree_at(
         let at = d.children.get(i).map_or(n.end, |&c| table.node(c).start);
         while elided.next_if(|(before, _)| *before == i).is_some() {
             let child = empties.next().expect("one intention per elided child");
-            children.push(empty_tree(domain, &obs.states[at as usize], child, at, 0));
+            children.push(empty_tree(domain, &causes.nullable, &obs.states[at as usize], child, at));
         }
         if let Some(&c) = d.children.get(i) {
             children.push(subtree(domain, causes, obs, table, c, kept.next().expect("one intention per child")));
@@ -98,20 +98,54 @@ fn refine<'a>(
 
 /// The empty decomposition of a nullable task in a state: the first method whose first
 /// applicable branch (if-then-else) has only empty children.
-fn empty_tree(domain: &Domain, state: &State, task: Intention, at: u32, depth: usize) -> Tree {
-    let found = find_empty(domain, state, &task, at, depth);
+fn empty_tree(domain: &Domain, nullable: &[bool], state: &State, task: Intention, at: u32) -> Tree {
+    let found = find_empty(&Empty { domain, nullable, state, at }, &task, 0, &mut Vec::new());
     let (branch, children) = found.unwrap_or_else(|| ("(empty)".to_string(), Vec::new()));
     Tree::Task { task, branch, start: at, end: at, children }
 }
 
-fn find_empty(domain: &Domain, state: &State, task: &Intention, at: u32, depth: usize) -> Option<(String, Vec<Tree>)> {
-    if depth > MAX_EMPTY_DEPTH {
+/// Where an empty decomposition is looked for.
+struct Empty<'a> {
+    domain: &'a Domain,
+    nullable: &'a [bool],
+    state: &'a State,
+    at: u32,
+}
+
+/// The first empty decomposition of `task`; `chain` holds the ground tasks being decomposed
+/// (one that needs itself to be empty is cut, as in `empty::empty`).
+fn find_empty(
+    e: &Empty<'_>,
+    task: &Intention,
+    depth: usize,
+    chain: &mut Vec<Intention>,
+) -> Option<(String, Vec<Tree>)> {
+    let domain = e.domain;
+    if depth > MAX_EMPTY_DEPTH || !matches!(domain.tasks[task.task.index()].kind, TaskKind::Compound(_)) {
         return None;
     }
-    if !matches!(domain.tasks[task.task.index()].kind, TaskKind::Compound(_)) {
+    let ground = task.args.iter().all(Option::is_some);
+    if ground && chain.contains(task) {
         return None;
     }
-    let eval = Evaluator::new(domain, state);
+    if ground {
+        chain.push(task.clone());
+    }
+    let found = first_empty(e, task, depth, chain);
+    if ground {
+        chain.pop();
+    }
+    found
+}
+
+fn first_empty(
+    e: &Empty<'_>,
+    task: &Intention,
+    depth: usize,
+    chain: &mut Vec<Intention>,
+) -> Option<(String, Vec<Tree>)> {
+    let domain = e.domain;
+    let eval = Evaluator::new(domain, e.state);
     for &m in domain.methods_of(task.task) {
         let method = &domain.methods[m.index()];
         let mut env = Env::new();
@@ -125,10 +159,14 @@ fn find_empty(domain: &Domain, state: &State, task: &Intention, at: u32, depth: 
         }
         for (b, branch) in method.branches.iter().enumerate() {
             let templates = branch.subtasks.tasks();
+            let possible = may_be_empty(templates, e.nullable);
             let mut any = false;
             let mut result = None;
             let _ = eval.satisfy(&mut env, &branch.pre, base, &mut |env| {
                 any = true;
+                if !possible {
+                    return ControlFlow::Break(Stop::Done);
+                }
                 let kids: Vec<Intention> = templates
                     .iter()
                     .map(|t| Intention {
@@ -139,11 +177,11 @@ fn find_empty(domain: &Domain, state: &State, task: &Intention, at: u32, depth: 
                 let trees: Option<Vec<Tree>> = kids
                     .into_iter()
                     .map(|k| {
-                        find_empty(domain, state, &k, at, depth + 1).map(|(branch, children)| Tree::Task {
+                        find_empty(e, &k, depth + 1, chain).map(|(branch, children)| Tree::Task {
                             task: k,
                             branch,
-                            start: at,
-                            end: at,
+                            start: e.at,
+                            end: e.at,
                             children,
                         })
                     })
