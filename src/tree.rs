@@ -56,4 +56,38 @@ impl Tree {
             Tree::Task { end, .. } => *end,
         }
     }
+
+    /// The positions of the actions it covers, in increasing order.
+    pub fn leaves(&self) -> Vec<u32> {
+        let mut out = Vec::new();
+        let mut stack = vec![self];
+        while let Some(t) = stack.pop() {
+            match t {
+                Tree::Action { at, .. } => out.push(*at),
+                Tree::Task { children, .. } => stack.extend(children),
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// Whether its actions are one run with no other action among them.
+    pub fn is_contiguous(&self) -> bool {
+        self.leaves().len() as u32 == self.end() - self.start()
+    }
+
+    /// Whether the actions of some node of the tree are not one run (the subtrees of
+    /// unordered subtasks interleave).
+    pub fn is_interleaved(&self) -> bool {
+        let mut stack = vec![self];
+        while let Some(t) = stack.pop() {
+            if let Tree::Task { children, .. } = t {
+                if !t.is_contiguous() {
+                    return true;
+                }
+                stack.extend(children);
+            }
+        }
+        false
+    }
 }

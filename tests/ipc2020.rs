@@ -68,15 +68,14 @@ fn every_shared_problem_loads_and_every_plan_htnc_finds_verifies() {
         assert!(v.is_empty(), "{}: {v:?}\n{text}", problem.display());
         solved.push(problem.strip_prefix(&root).expect("inside").display().to_string());
     }
-    // Depth-first decomposition in method order cannot solve Transport without a loop check
-    // (its `get_to` recurses without end); every other shared problem is solved.
+    // With the loop check (on for HDDL) every shared problem is solved, Transport's
+    // left-recursive `get_to` included.
     let unsolved: Vec<String> = all
         .iter()
         .map(|(_, p)| p.strip_prefix(&root).expect("inside").display().to_string())
         .filter(|p| !solved.contains(p))
         .collect();
-    assert!(unsolved.iter().all(|p| p.contains("Transport")), "unsolved: {unsolved:?}");
-    assert!(solved.len() >= 19, "solved: {solved:?}");
+    assert!(unsolved.is_empty(), "unsolved: {unsolved:?}");
 }
 
 #[test]

@@ -117,7 +117,14 @@ fn generated_monroe_sessions_are_recognised() {
         serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON");
     assert_eq!(report["sessions"], 60);
     assert_eq!(report["completed"], 60, "{report}");
-    assert_eq!(report["truth_in_top_level"]["count"], 60, "{report}");
+    // The generator interleaves (SHOP2's semantics); EXPLAIN's covering trees are contiguous,
+    // so it must find the truth of every session generated sequential.
+    let generated = std::fs::read_to_string(&corpus).expect("corpus");
+    let marked = |key: &str| generated.lines().filter(|l| l.contains(&format!("\"{key}\":true"))).count();
+    let (sequential, interleaved) = (marked("sequential"), marked("interleaved"));
+    assert!(interleaved > 0 && sequential + interleaved <= 60, "{sequential} sequential, {interleaved} interleaved");
+    let found = report["truth_in_top_level"]["count"].as_u64().expect("a count") as usize;
+    assert!(found >= sequential, "{found} found, {sequential} sequential: {report}");
     let lines = std::fs::read_to_string(&sessions).expect("sessions");
     for line in lines.lines() {
         let s: serde_json::Value = serde_json::from_str(line).expect("JSON line");
@@ -159,4 +166,40 @@ fn monroe_goals_with_random_choices() {
 #[test]
 fn baxter_goals_in_a_dock_scene() {
     round_trip_examples("domains/baxter.htn", "examples/baxter-problems.htn", 7, &[None, Some(1), Some(2), Some(3)]);
+}
+
+#[test]
+fn generated_sessions_are_marked_interleaved_exactly_when_a_node_is_not_one_run() {
+    let dir = common::scratch("marks");
+    let corpus = dir.join("corpus.jsonl");
+    let args = ["generate", "domains/monroe.htn", "examples/monroe-problems.htn", "--count", "80", "--seed", "3"];
+    let mut with_output: Vec<&str> = args.to_vec();
+    with_output.extend(["-o", corpus.to_str().expect("path")]);
+    let run = common::htnc(&with_output);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let (mut interleaved, mut contiguous) = (0, 0);
+    for line in std::fs::read_to_string(&corpus).expect("corpus").lines() {
+        let s: serde_json::Value = serde_json::from_str(line).expect("JSON line");
+        let split = split_node(&s["tree"]);
+        assert_eq!(s["interleaved"].as_bool(), Some(split), "{line}");
+        if split {
+            assert_eq!(s["sequential"], false, "{line}");
+            interleaved += 1;
+        } else {
+            contiguous += 1;
+        }
+    }
+    assert!(interleaved > 0 && contiguous > 0, "{interleaved} interleaved, {contiguous} not");
+    with_output.extend(["--ordering", "contiguous"]);
+    let run = common::htnc(&with_output);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let text = std::fs::read_to_string(&corpus).expect("corpus");
+    assert!(!text.contains("\"interleaved\":true"), "--ordering contiguous never interleaves");
+}
+
+/// Whether some node's `leaves` skip a position.
+fn split_node(node: &serde_json::Value) -> bool {
+    let Some(children) = node.get("children").and_then(|c| c.as_array()) else { return false };
+    let leaves: Vec<u64> = node["leaves"].as_array().expect("leaves").iter().filter_map(|v| v.as_u64()).collect();
+    leaves.windows(2).any(|w| w[1] != w[0] + 1) || children.iter().any(split_node)
 }

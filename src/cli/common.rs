@@ -145,3 +145,69 @@ pub fn print(out: &str) -> Result<(), CliError> {
         _ => Ok(()),
     }
 }
+
+/// How the planner orders its choices: `--ordering` and `--satisfier-order`.
+#[derive(clap::Args, Clone, Copy, Debug)]
+pub struct Choices {
+    /// `interleaved`: SHOP2's partial-order decomposition, any ready task next in SHOP3's
+    /// order (the subtrees of unordered subtasks may interleave; the default, and for HDDL:
+    /// `subtree-first`, the same with the innermost task's subtasks tried first);
+    /// `contiguous`: each task's subtree one run.
+    #[arg(long, value_enum)]
+    ordering: Option<OrderingArg>,
+    /// The order of a condition's satisfiers: `declaration` (axioms as written) or `shop3`
+    /// (later axioms first, as SHOP3 proves them); default: `shop3` for a SHOP2 file read as
+    /// it is, `declaration` otherwise.
+    #[arg(long, value_enum, value_name = "ORDER")]
+    satisfier_order: Option<SatisfierArg>,
+    /// Prune a compound task that recurs below itself with the same arguments in the same
+    /// state (on by default for HDDL domains).
+    #[arg(long, overrides_with = "no_loop_check")]
+    loop_check: bool,
+    /// Do not prune recurring tasks, even in an HDDL domain.
+    #[arg(long)]
+    no_loop_check: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum OrderingArg {
+    Interleaved,
+    SubtreeFirst,
+    Contiguous,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum SatisfierArg {
+    Declaration,
+    Shop3,
+}
+
+impl Choices {
+    /// The planner's ordering, when given.
+    pub fn ordering(&self) -> Option<htnc::planner::Ordering> {
+        self.ordering.map(|o| match o {
+            OrderingArg::Interleaved => htnc::planner::Ordering::Interleaved,
+            OrderingArg::SubtreeFirst => htnc::planner::Ordering::SubtreeFirst,
+            OrderingArg::Contiguous => htnc::planner::Ordering::Contiguous,
+        })
+    }
+
+    /// Whether to check for loops, when given.
+    pub fn loop_check(&self) -> Option<bool> {
+        if self.loop_check {
+            Some(true)
+        } else if self.no_loop_check {
+            Some(false)
+        } else {
+            None
+        }
+    }
+
+    /// The satisfier order, when given.
+    pub fn satisfiers(&self) -> Option<htnc::logic::SatisfierOrder> {
+        self.satisfier_order.map(|s| match s {
+            SatisfierArg::Declaration => htnc::logic::SatisfierOrder::Declaration,
+            SatisfierArg::Shop3 => htnc::logic::SatisfierOrder::Shop3,
+        })
+    }
+}

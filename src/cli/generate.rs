@@ -34,6 +34,8 @@ pub struct Generate {
     /// Do not refine tasks deeper than this in the tree.
     #[arg(long)]
     max_depth: Option<usize>,
+    #[command(flatten)]
+    choices: common::Choices,
 }
 
 impl Generate {
@@ -57,7 +59,13 @@ impl Generate {
                 p.tasks.tasks().len()
             )));
         }
-        let limits = corpus::Limits { timeout: self.timeout, max_depth: self.max_depth };
+        let limits = corpus::Limits {
+            timeout: self.timeout,
+            max_depth: self.max_depth,
+            ordering: self.choices.ordering(),
+            satisfiers: self.choices.satisfiers(),
+            loop_check: self.choices.loop_check(),
+        };
         let generated = match corpus::generate(&d.domain, &candidates, self.count, self.seed, limits) {
             Ok(g) => g,
             Err(e) => {

@@ -39,6 +39,8 @@ pub struct Plan {
     /// Also print each plan's final state.
     #[arg(long)]
     final_state: bool,
+    #[command(flatten)]
+    choices: common::Choices,
     /// Output format (`ipc`: the IPC 2020 HTN plan format, one block per plan).
     #[arg(long, value_enum, default_value = "text")]
     format: PlanFormat,
@@ -75,6 +77,9 @@ impl Plan {
             timeout: self.timeout,
             final_state: self.final_state,
             prefer: None,
+            ordering: self.choices.ordering(),
+            satisfiers: self.choices.satisfiers(),
+            loop_check: self.choices.loop_check(),
         };
         let outcome = match planner::plan_problem(&d.domain, &p.problem, &options) {
             Ok(o) => o,

@@ -43,6 +43,29 @@ enum Resolved {
     Var(usize),
 }
 
+/// The order in which the satisfiers of an atom are tried: facts in the state's order, then
+/// what its axioms prove.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SatisfierOrder {
+    /// Axioms in declaration order.
+    #[default]
+    Declaration,
+    /// Axioms last declared first, as SHOP3's theorem prover returns them
+    /// (`do-conjunct-from-axioms` puts each axiom's answers before the earlier axioms').
+    Shop3,
+}
+
+impl SatisfierOrder {
+    /// A domain's own order: SHOP3's for a SHOP2 file read as it is, declaration otherwise.
+    pub fn of(domain: &Domain) -> SatisfierOrder {
+        match domain.language {
+            crate::source::Language::Shop2 => SatisfierOrder::Shop3,
+            _ => SatisfierOrder::Declaration,
+        }
+    }
+}
+
 /// Evaluates conditions of one domain in one state.
 #[derive(Clone, Copy)]
 pub struct Evaluator<'a> {
@@ -50,12 +73,18 @@ pub struct Evaluator<'a> {
     pub domain: &'a Domain,
     /// The state.
     pub state: &'a State,
+    order: SatisfierOrder,
 }
 
 impl<'a> Evaluator<'a> {
-    /// An evaluator for a state.
+    /// An evaluator for a state, trying satisfiers in the domain's own order.
     pub fn new(domain: &'a Domain, state: &'a State) -> Self {
-        Evaluator { domain, state }
+        Evaluator { domain, state, order: SatisfierOrder::of(domain) }
+    }
+
+    /// An evaluator for a state, trying satisfiers in `order`.
+    pub fn in_order(domain: &'a Domain, state: &'a State, order: SatisfierOrder) -> Self {
+        Evaluator { domain, state, order }
     }
 
     /// Calls `k` once per solution of `cond`, with the frame at `base` bound accordingly.
@@ -344,10 +373,13 @@ impl<'a> Evaluator<'a> {
                 flow?;
             }
         }
-        for &ax in &self.domain.axioms_of[atom.pred.index()] {
-            self.axiom(env, &self.domain.axioms[ax.index()], &args, atom, depth + 1, k)?;
+        let axioms = &self.domain.axioms_of[atom.pred.index()];
+        let mut prove =
+            |ax: &crate::ir::AxiomId| self.axiom(env, &self.domain.axioms[ax.index()], &args, atom, depth + 1, k);
+        match self.order {
+            SatisfierOrder::Declaration => axioms.iter().try_for_each(&mut prove),
+            SatisfierOrder::Shop3 => axioms.iter().rev().try_for_each(&mut prove),
         }
-        ControlFlow::Continue(())
     }
 
     fn axiom(

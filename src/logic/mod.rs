@@ -7,8 +7,8 @@ mod operator;
 mod state;
 
 pub use env::{Env, Mark};
-pub use eval::{Evaluator, Flow, MAX_AXIOM_DEPTH, Stop};
-pub use operator::{Effects, Undo, effects, failing_conjunct, failing_literal};
+pub use eval::{Evaluator, Flow, MAX_AXIOM_DEPTH, SatisfierOrder, Stop};
+pub use operator::{Effects, Undo, effects, effects_in, failing_conjunct, failing_literal};
 pub use state::State;
 
 use miette::Diagnostic;

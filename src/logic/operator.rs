@@ -29,8 +29,12 @@ pub struct Undo {
 /// The effects of applying `op` with these head arguments, using the first satisfier of its
 /// precondition as SHOP does; `None` when the precondition does not hold.
 pub fn effects(domain: &Domain, state: &State, op: OperatorId, args: &[Value]) -> Result<Option<Effects>, EvalError> {
-    let op = &domain.operators[op.index()];
-    let eval = Evaluator::new(domain, state);
+    effects_in(&Evaluator::new(domain, state), op, args)
+}
+
+/// `effects` with the evaluator's order of satisfiers.
+pub fn effects_in(eval: &Evaluator<'_>, op: OperatorId, args: &[Value]) -> Result<Option<Effects>, EvalError> {
+    let op = &eval.domain.operators[op.index()];
     let mut env = Env::new();
     let base = env.push_frame(op.vars.len());
     for (t, v) in op.head.iter().zip(args) {

@@ -18,6 +18,22 @@ pub struct State {
     /// Per predicate, fact positions by first argument, in state order. Built by `freeze` for
     /// states that no longer change (EXPLAIN's), dropped by any change.
     by_first: Option<Vec<FxHashMap<Value, Vec<u32>>>>,
+    /// The XOR of the domain facts' hashes: equal sets of facts hash equally whatever their
+    /// order, and each change updates it in constant time (the planner's loop check).
+    hash: u64,
+}
+
+/// A fact's contribution to a state's hash, well mixed so that XOR-ing many stays uniform.
+fn fact_hash(pred: PredId, args: &[Value]) -> u64 {
+    use std::hash::{Hash, Hasher};
+    let mut h = rustc_hash::FxHasher::default();
+    pred.hash(&mut h);
+    args.hash(&mut h);
+    // SplitMix64's finalizer: FxHash alone leaves low bits correlated.
+    let mut z = h.finish().wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
 }
 
 impl PartialEq for State {
@@ -29,7 +45,12 @@ impl PartialEq for State {
 impl State {
     /// An empty state for a domain.
     pub fn new(domain: &Domain) -> State {
-        State { by_pred: vec![FactSet::default(); domain.predicates.len()], other: IndexMap::new(), by_first: None }
+        State {
+            by_pred: vec![FactSet::default(); domain.predicates.len()],
+            other: IndexMap::new(),
+            by_first: None,
+            hash: 0,
+        }
     }
 
     /// A state holding these facts, in order.
@@ -88,30 +109,50 @@ impl State {
         self.by_pred[pred.index()].contains(args)
     }
 
+    /// The hash of its set of domain facts (see `hash`).
+    pub fn hash(&self) -> u64 {
+        self.hash
+    }
+
     /// Adds a fact; true if it was not there.
     pub fn insert(&mut self, pred: PredId, args: Args) -> bool {
         self.by_first = None;
-        self.by_pred[pred.index()].insert(args)
+        let h = fact_hash(pred, &args);
+        let added = self.by_pred[pred.index()].insert(args);
+        if added {
+            self.hash ^= h;
+        }
+        added
     }
 
     /// Removes a fact; its former position, if it was there (for undoing).
     pub fn remove(&mut self, pred: PredId, args: &[Value]) -> Option<usize> {
         self.by_first = None;
-        self.by_pred[pred.index()].shift_remove_full(args).map(|(i, _)| i)
+        let at = self.by_pred[pred.index()].shift_remove_full(args).map(|(i, _)| i);
+        if at.is_some() {
+            self.hash ^= fact_hash(pred, args);
+        }
+        at
     }
 
     /// Puts a removed fact back at its former position.
     pub fn restore(&mut self, pred: PredId, index: usize, args: Args) {
         self.by_first = None;
+        let h = fact_hash(pred, &args);
         let set = &mut self.by_pred[pred.index()];
-        let (at, _) = set.insert_full(args);
+        let (at, added) = set.insert_full(args);
+        if added {
+            self.hash ^= h;
+        }
         set.move_index(at, index.min(set.len() - 1));
     }
 
     /// Removes the fact added last (for undoing an add).
     pub fn remove_added(&mut self, pred: PredId, args: &[Value]) {
         self.by_first = None;
-        self.by_pred[pred.index()].shift_remove(args);
+        if self.by_pred[pred.index()].shift_remove(args) {
+            self.hash ^= fact_hash(pred, args);
+        }
     }
 
     /// Every fact, domain predicates first in predicate order, each in state order.

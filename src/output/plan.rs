@@ -93,6 +93,7 @@ impl View<'_> {
                     Reason::NotApplicable => "its operator's precondition does not hold",
                     Reason::NoMethod => "no branch of any of its methods applies",
                     Reason::DepthLimit => "the depth limit was reached",
+                    Reason::Loop => "it recurs below itself with the same arguments in the same state (loop check)",
                     Reason::GoalNotReached => "every task was accomplished, but the goal does not hold at the end",
                 };
                 format!(
@@ -187,9 +188,7 @@ pub fn session_json(domain: &Domain, problem: &crate::ir::Problem, session: &cra
         "tree": plan_tree_json(domain, problem.name.as_str(), &plan.trees),
         "actions": plan.actions.iter().map(|a| action_json(domain, a)).collect::<Vec<_>>(),
         "init": problem.facts.iter().map(fact_json).collect::<Vec<_>>(),
-        // htnc decomposes strictly left to right, with every precondition evaluated in the
-        // state before the node's first action: its sessions are never interleaved.
-        "interleaved": false,
-        "sequential": true,
+        "interleaved": session.interleaved,
+        "sequential": session.sequential,
     })
 }

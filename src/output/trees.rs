@@ -29,13 +29,15 @@ pub fn intention_json(domain: &Domain, i: &Intention) -> Json {
 }
 
 /// A tree in the planner's format: `[name, arg…]` for an action,
-/// `{"task": [...], "branch": LABEL, "children": [...]}` for a compound task.
+/// `{"task": [...], "branch": LABEL, "leaves": [i, …], "children": [...]}` for a compound task
+/// (`leaves`: the positions of the actions it covers).
 pub fn tree_json(domain: &Domain, t: &Tree) -> Json {
     crate::stack::deep(|| match t {
         Tree::Action { task, .. } => intention_json(domain, task),
         Tree::Task { task, branch, children, .. } => serde_json::json!({
             "task": intention_json(domain, task),
             "branch": branch,
+            "leaves": t.leaves(),
             "children": children.iter().map(|c| tree_json(domain, c)).collect::<Vec<_>>(),
         }),
     })
@@ -50,8 +52,8 @@ fn tree_text_at(domain: &Domain, t: &Tree, depth: usize, out: &mut String) {
     let pad = "  ".repeat(depth);
     match t {
         Tree::Action { task, at } => out.push_str(&format!("{pad}{} @{at}\n", intention_text(domain, task))),
-        Tree::Task { task, branch, start, end, children } => {
-            out.push_str(&format!("{pad}{} [{start},{end}) by {branch}\n", intention_text(domain, task)));
+        Tree::Task { task, branch, children, .. } => {
+            out.push_str(&format!("{pad}{} {} by {branch}\n", intention_text(domain, task), positions(t)));
             for c in children {
                 tree_text(domain, c, depth + 1, out);
             }
@@ -72,8 +74,8 @@ fn tree_dot_at(domain: &Domain, t: &Tree, next: &mut usize, out: &mut String) ->
             let label = format!("{} @{at}", intention_text(domain, task));
             out.push_str(&format!("    n{id} [label={label:?}, shape=ellipse, style=solid];\n"));
         }
-        Tree::Task { task, branch, start, end, children } => {
-            let label = format!("{}\\n[{start},{end}) {branch}", intention_text(domain, task));
+        Tree::Task { task, branch, children, .. } => {
+            let label = format!("{}\\n{} {branch}", intention_text(domain, task), positions(t));
             out.push_str(&format!("    n{id} [label=\"{}\"];\n", label.replace('"', "\\\"")));
             for c in children {
                 let child = tree_dot(domain, c, next, out);
@@ -82,4 +84,13 @@ fn tree_dot_at(domain: &Domain, t: &Tree, next: &mut usize, out: &mut String) ->
         }
     }
     id
+}
+
+/// `[start,end)` for a contiguous node, `{i,j,…}` (its actions' positions) otherwise.
+fn positions(t: &Tree) -> String {
+    if t.is_contiguous() {
+        return format!("[{},{})", t.start(), t.end());
+    }
+    let leaves: Vec<String> = t.leaves().iter().map(u32::to_string).collect();
+    format!("{{{}}}", leaves.join(","))
 }

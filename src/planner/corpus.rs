@@ -5,9 +5,11 @@ use std::time::Duration;
 use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::{Options, Plan, PlanError, Status, plan};
-use crate::ir::{Domain, Problem};
-use crate::logic::State;
+use super::reductions::reductions;
+use super::{Options, Ordering, Plan, PlanError, Status, plan};
+use crate::ir::{Domain, GroundTask, Problem};
+use crate::logic::{Env, EvalError, Evaluator, SatisfierOrder, State};
+use crate::tree::{Intention, Tree};
 
 /// One generated session.
 #[derive(Clone, Debug)]
@@ -18,6 +20,12 @@ pub struct Session {
     pub problem: usize,
     /// The plan found.
     pub plan: Plan,
+    /// Whether the actions of some node are not one contiguous run.
+    pub interleaved: bool,
+    /// Whether the tree reads strictly left to right with every branch's precondition
+    /// holding, as the first applicable one, in the state before the node's first action
+    /// (the covering model's reading); `false` when interleaved.
+    pub sequential: bool,
 }
 
 /// Limits of each planning attempt.
@@ -27,6 +35,12 @@ pub struct Limits {
     pub timeout: Option<Duration>,
     /// Depth limit of one attempt (else the planner's own).
     pub max_depth: Option<usize>,
+    /// Whether unordered subtasks may interleave (else the domain's default).
+    pub ordering: Option<Ordering>,
+    /// The order of satisfiers (else the domain's own).
+    pub satisfiers: Option<SatisfierOrder>,
+    /// The loop check (else the domain's default).
+    pub loop_check: Option<bool>,
 }
 
 /// How the attempts without a plan ended.
@@ -100,15 +114,23 @@ pub fn generate(
             random: Some(rng.next_u64()),
             timeout: limits.timeout,
             max_depth: limits.max_depth,
+            ordering: limits.ordering,
+            satisfiers: limits.satisfiers,
+            loop_check: limits.loop_check,
             ..Options::default()
         };
         let problem = candidates[which];
-        let outcome = plan(domain, State::from_facts(domain, &problem.facts), &problem.tasks, &options)?;
+        let init = State::from_facts(domain, &problem.facts);
+        let outcome = plan(domain, init.clone(), &problem.tasks, &options)?;
         let status = outcome.status;
         match outcome.plans.into_iter().next() {
             Some(plan) => {
                 in_a_row = Misses::default();
-                sessions.push(Session { number: sessions.len() + 1, problem: which, plan });
+                let interleaved = plan.trees.iter().any(Tree::is_interleaved);
+                let order = limits.satisfiers.unwrap_or_else(|| SatisfierOrder::of(domain));
+                let sequential = !interleaved && reads_in_order(domain, init, &plan, order)?;
+                let number = sessions.len() + 1;
+                sessions.push(Session { number, problem: which, plan, interleaved, sequential });
             }
             None => {
                 for m in [&mut misses, &mut in_a_row] {
@@ -125,4 +147,59 @@ pub fn generate(
         }
     }
     Ok(Generated { sessions, misses })
+}
+
+/// Whether every node's branch is the first applicable one, with these children, in the state
+/// before the node's first action (for an empty node, where it was reduced).
+fn reads_in_order(domain: &Domain, init: State, plan: &Plan, order: SatisfierOrder) -> Result<bool, PlanError> {
+    let mut states = vec![init];
+    for a in &plan.actions {
+        let last = states.last().unwrap_or_else(|| unreachable!("states start with the initial one"));
+        let crate::ir::TaskKind::Primitive(op) = domain.tasks[a.task.index()].kind else { return Ok(false) };
+        let Some(effects) = crate::logic::effects_in(&Evaluator::in_order(domain, last, order), op, &a.args)? else {
+            return Ok(false);
+        };
+        let mut next = last.clone();
+        next.apply(&effects);
+        states.push(next);
+    }
+    let mut stack: Vec<&Tree> = plan.trees.iter().collect();
+    while let Some(t) = stack.pop() {
+        let Tree::Task { task, branch, children, .. } = t else { continue };
+        let eval = Evaluator::in_order(domain, &states[t.start() as usize], order);
+        if !first_applicable(domain, &eval, task, branch, children)? {
+            return Ok(false);
+        }
+        stack.extend(children);
+    }
+    Ok(true)
+}
+
+/// Whether the first reduction of `task` in this state is `branch` with these children.
+fn first_applicable(
+    domain: &Domain,
+    eval: &Evaluator<'_>,
+    task: &Intention,
+    branch: &str,
+    children: &[Tree],
+) -> Result<bool, EvalError> {
+    let ground = |i: &Intention| {
+        let args: Option<Box<[_]>> = i.args.iter().cloned().collect();
+        args.map(|args| GroundTask { task: i.task, args })
+    };
+    let Some(task) = ground(task) else { return Ok(false) };
+    let shown: Vec<Option<GroundTask>> = children
+        .iter()
+        .map(|c| match c {
+            Tree::Action { task, .. } | Tree::Task { task, .. } => ground(task),
+        })
+        .collect();
+    // Each method's reductions come from its first branch that holds (if-then-else).
+    let found = reductions(domain, eval, &mut Env::new(), &task)?;
+    Ok(found.iter().any(|r| {
+        let mut left = shown.clone();
+        domain.branch_label(r.method, r.branch) == branch
+            && r.children.len() == left.len()
+            && r.children.iter().all(|c| left.iter_mut().find(|s| s.as_ref() == Some(c)).map(Option::take).is_some())
+    }))
 }

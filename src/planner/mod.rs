@@ -11,6 +11,18 @@ use std::time::{Duration, Instant};
 
 mod agenda;
 pub mod corpus;
+pub use agenda::Ordering;
+
+impl Ordering {
+    /// A domain's default: SHOP2's interleaving in SHOP3's order, or for an HDDL domain
+    /// subtrees first (the partial-order benchmarks are searched far faster that way).
+    pub fn of(domain: &Domain) -> Ordering {
+        match domain.language {
+            crate::source::Language::Hddl => Ordering::SubtreeFirst,
+            _ => Ordering::Interleaved,
+        }
+    }
+}
 mod reductions;
 mod search;
 
@@ -19,7 +31,7 @@ use thiserror::Error;
 
 use crate::deadline::Deadline;
 use crate::ir::{Domain, Fact, GroundTask, Network, Problem};
-use crate::logic::{Env, EvalError, Evaluator, State};
+use crate::logic::{Env, EvalError, Evaluator, SatisfierOrder, State};
 use crate::tree::Tree;
 
 /// How much a caller prefers reducing `task` to these `children`: reductions are tried in
@@ -41,11 +53,31 @@ pub struct Options {
     pub final_state: bool,
     /// Which reductions to try first.
     pub prefer: Option<Preference>,
+    /// Whether the subtrees of unordered subtasks may interleave, and which ready task is
+    /// tried first; `None`: the domain's default (`SubtreeFirst` for HDDL, SHOP3's
+    /// `Interleaved` otherwise).
+    pub ordering: Option<Ordering>,
+    /// The order in which a condition's satisfiers are tried; `None`: the domain's default
+    /// (SHOP3's for a SHOP2 file read as it is, declaration order otherwise).
+    pub satisfiers: Option<SatisfierOrder>,
+    /// Prune a compound task that recurs below itself with the same arguments in the same
+    /// state; `None`: on for HDDL domains, off otherwise.
+    pub loop_check: Option<bool>,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { plans: 1, random: None, max_depth: None, timeout: None, final_state: false, prefer: None }
+        Options {
+            plans: 1,
+            random: None,
+            max_depth: None,
+            timeout: None,
+            final_state: false,
+            prefer: None,
+            ordering: None,
+            satisfiers: None,
+            loop_check: None,
+        }
     }
 }
 
@@ -58,6 +90,9 @@ impl std::fmt::Debug for Options {
             .field("timeout", &self.timeout)
             .field("final_state", &self.final_state)
             .field("prefer", &self.prefer.is_some())
+            .field("ordering", &self.ordering)
+            .field("satisfiers", &self.satisfiers)
+            .field("loop_check", &self.loop_check)
             .finish()
     }
 }
@@ -99,6 +134,8 @@ pub enum Reason {
     NoMethod,
     /// The depth limit was reached.
     DepthLimit,
+    /// The task recurs, with the same arguments and in the same state, below itself.
+    Loop,
     /// Every task was accomplished, but the problem's goal does not hold at the end.
     GoalNotReached,
 }
@@ -149,9 +186,39 @@ pub fn plan(domain: &Domain, init: State, tasks: &Network, options: &Options) ->
     let eval = Evaluator::new(domain, &eval_state);
     let roots = reductions::ground_all(&eval, &Env::new(), 0, tasks.tasks())?;
     let deadline = Deadline::after(started, options.timeout);
-    let mut search = search::Search::new(domain, init, roots, tasks, None, options, deadline);
+    run(domain, &init, roots, tasks, None, options, deadline, started)
+}
+
+/// Searches, and for `SubtreeFirst` searches contiguously first, then interleaved (without
+/// repeating the plans found).
+#[allow(clippy::too_many_arguments)]
+fn run(
+    domain: &Domain,
+    init: &State,
+    roots: Vec<GroundTask>,
+    network: &Network,
+    goal: Option<&crate::ir::Clause>,
+    options: &Options,
+    deadline: Deadline,
+    started: Instant,
+) -> Result<Outcome, PlanError> {
+    let mut search = search::Search::new(domain, init.clone(), roots.clone(), network, goal, options, deadline);
     let halted = search.run().err();
-    finish(search, halted, started)
+    let first = finish(search, halted, started)?;
+    let two_phases = options.ordering.unwrap_or_else(|| Ordering::of(domain)) == Ordering::SubtreeFirst;
+    if !two_phases || first.plans.len() >= options.plans || first.status == Status::TimedOut {
+        return Ok(first);
+    }
+    let interleaved = Options { ordering: Some(Ordering::Interleaved), ..options.clone() };
+    let mut search = search::Search::new(domain, init.clone(), roots, network, goal, &interleaved, deadline);
+    search.plans = first.plans.clone();
+    let halted = search.run().err();
+    let second = finish(search, halted, started)?;
+    Ok(if second.plans.is_empty() && first.failure.is_some() {
+        Outcome { elapsed: second.elapsed, ..first }
+    } else {
+        second
+    })
 }
 
 /// Plans a problem: its network from its initial state, so that its goal holds at the end.
@@ -165,9 +232,7 @@ pub fn plan_problem(domain: &Domain, problem: &Problem, options: &Options) -> Re
     let Some(bindings) = &problem.bindings else {
         let eval = Evaluator::new(domain, &init);
         let roots = reductions::ground_all(&eval, &Env::new(), 0, problem.tasks.tasks())?;
-        let mut search = search::Search::new(domain, init.clone(), roots, &problem.tasks, goal, options, deadline);
-        let halted = search.run().err();
-        return finish(search, halted, started);
+        return run(domain, &init, roots, &problem.tasks, goal, options, deadline, started);
     };
     let eval = Evaluator::new(domain, &init);
     let mut env = Env::new();
@@ -179,9 +244,7 @@ pub fn plan_problem(domain: &Domain, problem: &Problem, options: &Options) -> Re
             Ok(r) => r,
             Err(e) => return crate::logic::Stop::fail(e),
         };
-        let mut search = search::Search::new(domain, init.clone(), roots, &problem.tasks, goal, options, deadline);
-        let halted = search.run().err();
-        match finish(search, halted, started) {
+        match run(domain, &init, roots, &problem.tasks, goal, options, deadline, started) {
             Ok(outcome) => {
                 let done = matches!(outcome.status, Status::Found | Status::TimedOut);
                 last = Some(outcome);

@@ -4,7 +4,7 @@
 use std::ops::ControlFlow;
 
 use crate::ir::{Domain, GroundTask, MethodId, Network, TaskTemplate};
-use crate::logic::{Env, EvalError, Evaluator, State, Stop};
+use crate::logic::{Env, EvalError, Evaluator, Stop};
 
 /// One way to refine a task: a method's branch and its ground subtasks.
 pub struct Reduction<'d> {
@@ -23,27 +23,26 @@ pub struct Reduction<'d> {
 /// (another satisfier binding only variables the subtasks do not use) is left out.
 pub fn reductions<'d>(
     domain: &'d Domain,
-    state: &State,
+    eval: &Evaluator<'_>,
     env: &mut Env,
     task: &GroundTask,
 ) -> Result<Vec<Reduction<'d>>, EvalError> {
     let mut out = Vec::new();
     for &m in domain.methods_of(task.task) {
-        of_method(domain, state, env, m, task, &mut out)?;
+        of_method(domain, eval, env, m, task, &mut out)?;
     }
     Ok(out)
 }
 
 fn of_method<'d>(
     domain: &'d Domain,
-    state: &State,
+    eval: &Evaluator<'_>,
     env: &mut Env,
     m: MethodId,
     task: &GroundTask,
     out: &mut Vec<Reduction<'d>>,
 ) -> Result<(), EvalError> {
     let method = &domain.methods[m.index()];
-    let eval = Evaluator::new(domain, state);
     let mark = env.mark();
     let base = env.push_frame(method.vars.len());
     let mut result = Ok(());
@@ -61,7 +60,7 @@ fn of_method<'d>(
             let mut any = false;
             let flow = eval.satisfy(env, &branch.pre, base, &mut |env| {
                 any = true;
-                match ground_all(&eval, env, base, branch.subtasks.tasks()) {
+                match ground_all(eval, env, base, branch.subtasks.tasks()) {
                     Ok(children) => {
                         if !out[first_of_method..].iter().any(|r| r.children == children) {
                             out.push(Reduction { method: m, branch: b, children, network: &branch.subtasks });

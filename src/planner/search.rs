@@ -13,18 +13,19 @@ use smallvec::SmallVec;
 
 use super::agenda::{Agenda, Kind, Mark, ROOT};
 use super::reductions::{Reduction, reductions};
-use super::{Failure, Options, Plan, Reason};
+use super::{Failure, Options, Ordering, Plan, Reason};
 use crate::deadline::Deadline;
 use crate::ir::{Clause, Domain, GroundTask, Network, OperatorId, TaskId, TaskKind};
-use crate::logic::{self, Env, EvalError, State, Undo};
+use crate::logic::{self, Env, EvalError, SatisfierOrder, State, Undo};
 use crate::tree::{Intention, Tree};
 
 /// A step that can be taken back.
 enum Frame<'d> {
-    /// Several tasks could be worked on next; `next` is the one to try after the current.
-    Pick { candidates: SmallVec<[u32; 4]>, next: usize },
-    /// An action applied.
-    Apply { slot: u32, undo: Undo, mark: Mark, cost: f64 },
+    /// Several tasks could be worked on next; `next` is the one to try after the current,
+    /// `blocked` how many tasks waited for an action when the choice was made.
+    Pick { candidates: SmallVec<[u32; 4]>, next: usize, blocked: usize },
+    /// An action applied, and the tasks that waited for it.
+    Apply { slot: u32, undo: Undo, mark: Mark, cost: f64, blocked: Vec<u32> },
     /// A compound task reduced by `reductions[next - 1]`.
     Refine { slot: u32, reductions: Vec<Reduction<'d>>, next: usize, mark: Mark },
 }
@@ -50,8 +51,16 @@ pub struct Search<'d> {
     actions: Vec<GroundTask>,
     cost: f64,
     options: &'d Options,
+    ordering: Ordering,
+    order: SatisfierOrder,
     max_depth: u32,
     rng: Option<ChaCha8Rng>,
+    /// Compound tasks that may not be reduced before the next action (see `pass_over`).
+    blocked: Vec<u32>,
+    /// Whether a task reduced in the same state as an ancestor of its own is pruned.
+    loop_check: bool,
+    /// Reductions pruned as cycles.
+    pub loops: u64,
     deadline: Deadline,
     steps: u64,
     /// Plans found, in order.
@@ -82,7 +91,12 @@ impl<'d> Search<'d> {
         deadline: Deadline,
     ) -> Self {
         let root = GroundTask { task: TaskId(u32::MAX), args: Box::new([]) };
-        let agenda = Agenda::new(root, roots, network);
+        let ordering = match options.ordering.unwrap_or_else(|| Ordering::of(domain)) {
+            // The caller runs the two searches; this one is the contiguous.
+            Ordering::SubtreeFirst => Ordering::Contiguous,
+            o => o,
+        };
+        let agenda = Agenda::new(root, roots, network, ordering);
         Search {
             domain,
             goal,
@@ -93,8 +107,13 @@ impl<'d> Search<'d> {
             actions: Vec::new(),
             cost: 0.0,
             options,
+            ordering,
+            order: options.satisfiers.unwrap_or_else(|| SatisfierOrder::of(domain)),
             max_depth: options.max_depth.map_or(super::MAX_DEPTH, |d| d.min(super::MAX_DEPTH as usize) as u32),
             rng: options.random.map(rand::SeedableRng::seed_from_u64),
+            blocked: Vec::new(),
+            loop_check: options.loop_check.unwrap_or(domain.language == crate::source::Language::Hddl),
+            loops: 0,
             deadline,
             steps: 0,
             plans: Vec::new(),
@@ -136,6 +155,7 @@ impl<'d> Search<'d> {
     /// Chooses the task to work on (remembering the others) and works on it.
     fn next_task(&mut self) -> Result<Step, Halt> {
         let mut candidates = self.agenda.candidates();
+        candidates.retain(|c| !self.blocked.contains(c));
         let Some(&first) = candidates.first() else { return Ok(Step::Failed) };
         if candidates.len() == 1 {
             return self.work(first);
@@ -144,8 +164,26 @@ impl<'d> Search<'d> {
             candidates.shuffle(rng);
         }
         let first = candidates[0];
-        self.frames.push(Frame::Pick { candidates, next: 1 });
+        let blocked = self.blocked.len();
+        self.frames.push(Frame::Pick { candidates, next: 1, blocked });
         self.work(first)
+    }
+
+    /// Working on the `k`-th candidate: a compound task reduced after passing over earlier
+    /// compound candidates makes those wait for the next action. Reducing two compound tasks
+    /// in either order, with no action between, gives the same plans (reductions change no
+    /// state), so only the order that reduces the earlier candidate first is searched.
+    fn pass_over(&mut self, candidates: &[u32], k: usize) {
+        if self.ordering == Ordering::Contiguous || !self.is_compound(candidates[k]) {
+            return;
+        }
+        let skipped: SmallVec<[u32; 4]> = candidates[..k].iter().copied().filter(|&c| self.is_compound(c)).collect();
+        self.blocked.extend(skipped);
+    }
+
+    fn is_compound(&self, slot: u32) -> bool {
+        let task = self.agenda.nodes[slot as usize].task.task;
+        matches!(self.domain.tasks[task.index()].kind, TaskKind::Compound(_))
     }
 
     /// Applies or refines one pending task.
@@ -161,7 +199,8 @@ impl<'d> Search<'d> {
     /// Applies an action and continues.
     fn apply(&mut self, slot: u32, op: OperatorId) -> Result<Step, Halt> {
         let node = &self.agenda.nodes[slot as usize];
-        let effects = match logic::effects(self.domain, &self.state, op, &node.task.args) {
+        let eval = logic::Evaluator::in_order(self.domain, &self.state, self.order);
+        let effects = match logic::effects_in(&eval, op, &node.task.args) {
             Ok(Some(e)) => e,
             Ok(None) => {
                 self.fail(slot, Reason::NotApplicable);
@@ -174,8 +213,9 @@ impl<'d> Search<'d> {
         self.agenda.nodes[slot as usize].kind = Kind::Action { at: self.actions.len() as u32 };
         self.actions.push(self.agenda.nodes[slot as usize].task.clone());
         self.cost += effects.cost;
-        self.agenda.finish(slot);
-        self.frames.push(Frame::Apply { slot, undo, mark, cost: effects.cost });
+        self.agenda.finish_action(slot);
+        let blocked = std::mem::take(&mut self.blocked);
+        self.frames.push(Frame::Apply { slot, undo, mark, cost: effects.cost, blocked });
         Ok(Step::Extended)
     }
 
@@ -186,8 +226,15 @@ impl<'d> Search<'d> {
             self.fail(slot, Reason::DepthLimit);
             return Ok(Step::Failed);
         }
+        if self.loop_check && self.repeats_an_ancestor(slot) {
+            self.loops += 1;
+            self.fail(slot, Reason::Loop);
+            return Ok(Step::Failed);
+        }
         let task = &self.agenda.nodes[slot as usize].task;
-        let mut found = reductions(self.domain, &self.state, &mut self.env, task).map_err(Halt::Error)?;
+        let eval = logic::Evaluator::in_order(self.domain, &self.state, self.order);
+        let found = reductions(self.domain, &eval, &mut self.env, task);
+        let mut found = found.map_err(Halt::Error)?;
         if found.is_empty() {
             self.fail(slot, Reason::NoMethod);
             return Ok(Step::Failed);
@@ -206,10 +253,27 @@ impl<'d> Search<'d> {
         Ok(Step::Extended)
     }
 
+    /// Whether an ancestor of `slot` is the same task reduced in the same state: a cycle,
+    /// whose plans (if any) the ancestor's other reductions reach without it.
+    fn repeats_an_ancestor(&self, slot: u32) -> bool {
+        let nodes = &self.agenda.nodes;
+        let (task, state) = (&nodes[slot as usize].task, self.state.hash());
+        let mut up = nodes[slot as usize].parent;
+        while up != ROOT {
+            let n = &nodes[up as usize];
+            if matches!(n.kind, Kind::Compound { state: s, .. } if s == state) && n.task == *task {
+                return true;
+            }
+            up = n.parent;
+        }
+        false
+    }
+
     /// Reduces `slot` by `r` (whose children move into the agenda).
     fn reduce(&mut self, slot: u32, r: &mut Reduction<'d>) {
         let at = self.actions.len() as u32;
-        self.agenda.nodes[slot as usize].kind = Kind::Compound { method: r.method, branch: r.branch, at };
+        let state = self.state.hash();
+        self.agenda.nodes[slot as usize].kind = Kind::Compound { method: r.method, branch: r.branch, at, state };
         self.agenda.expand(slot, std::mem::take(&mut r.children), r.network, self.steps);
     }
 
@@ -217,7 +281,8 @@ impl<'d> Search<'d> {
     fn retry(&mut self) -> Result<bool, Halt> {
         while let Some(frame) = self.frames.pop() {
             match frame {
-                Frame::Apply { slot, undo, mark, cost } => {
+                Frame::Apply { slot, undo, mark, cost, blocked } => {
+                    self.blocked = blocked;
                     self.agenda.unfinish(mark);
                     self.agenda.nodes[slot as usize].kind = Kind::Pending;
                     self.actions.pop();
@@ -233,10 +298,12 @@ impl<'d> Search<'d> {
                     }
                     self.agenda.nodes[slot as usize].kind = Kind::Pending;
                 }
-                Frame::Pick { candidates, next } => {
+                Frame::Pick { candidates, next, blocked } => {
+                    self.blocked.truncate(blocked);
                     if let Some(&slot) = candidates.get(next) {
+                        self.pass_over(&candidates, next);
                         // The choice stays below whatever working on this task pushes.
-                        self.frames.push(Frame::Pick { candidates, next: next + 1 });
+                        self.frames.push(Frame::Pick { candidates, next: next + 1, blocked });
                         if matches!(self.work(slot)?, Step::Extended) {
                             return Ok(true);
                         }
@@ -251,7 +318,7 @@ impl<'d> Search<'d> {
     /// is the failure to report if it is the deepest.
     fn goal_holds(&mut self) -> Result<bool, Halt> {
         let Some(goal) = self.goal else { return Ok(true) };
-        let eval = logic::Evaluator::new(self.domain, &self.state);
+        let eval = logic::Evaluator::in_order(self.domain, &self.state, self.order);
         let base = self.env.push_frame(goal.vars.len());
         let holds = eval.holds(&mut self.env, &goal.cond, base);
         self.env.pop_frame(base);
@@ -282,9 +349,15 @@ impl<'d> Search<'d> {
         });
     }
 
+    /// Records the plan just completed, unless an earlier one had the same actions and tree
+    /// (the same reductions made in another order, or before another action).
     fn record(&mut self) {
         let roots = self.children_in_order(ROOT);
-        let trees = roots.into_iter().map(|r| self.tree(r)).collect();
+        let mut trees: Vec<Tree> = roots.into_iter().map(|r| self.tree(r)).collect();
+        trees.sort_by_key(Tree::start);
+        if self.plans.iter().any(|p| p.actions == self.actions && p.trees == trees) {
+            return;
+        }
         let final_state = self.options.final_state.then(|| self.state.facts(self.domain));
         self.plans.push(Plan { actions: self.actions.clone(), trees, cost: self.cost, final_state });
     }
@@ -311,13 +384,16 @@ impl<'d> Search<'d> {
                     stack.push((s, true));
                     stack.extend(self.children_in_order(s).into_iter().rev().map(|c| (c, false)));
                 }
-                Kind::Compound { method, branch, at } => {
+                Kind::Compound { method, branch, at, .. } => {
                     let n = node.children.len();
-                    let children: Vec<Tree> = built.split_off(built.len() - n);
-                    let (start, end) = match (children.first(), children.last()) {
-                        (Some(first), Some(last)) => (first.start(), last.end()),
-                        _ => (at, at),
-                    };
+                    let mut children: Vec<Tree> = built.split_off(built.len() - n);
+                    // Execution order: by first action; an empty child where it was reduced.
+                    children.sort_by_key(Tree::start);
+                    // Children are in execution order, so with interleaving the first to
+                    // start need not hold the first action; empty children hold none.
+                    let covering = children.iter().filter(|c| c.end() > c.start());
+                    let start = covering.clone().map(Tree::start).min().unwrap_or(at);
+                    let end = covering.map(Tree::end).max().unwrap_or(at);
                     let branch = self.domain.branch_label(method, branch);
                     built.push(Tree::Task { task: known(&node.task), branch, start, end, children });
                 }

@@ -6,11 +6,12 @@ use htnc::ir::Network;
 use htnc::logic::State;
 use htnc::planner::{self, Options};
 
-/// Plans `tasks` from `init` (randomly with `seed`), explains the plan's actions, and checks
-/// that every planned top-level task is recovered with exactly the planner's tree. Returns
-/// false when there is no plan to check.
+/// Plans `tasks` from `init` (randomly with `seed`, each subtree contiguous: the covering
+/// trees EXPLAIN finds), explains the plan's actions, and checks that every planned top-level
+/// task is recovered with exactly the planner's tree. Returns false when there is no plan to
+/// check.
 pub fn round_trip(d: &CompiledDomain, init: &State, tasks: &Network, seed: Option<u64>) -> bool {
-    let options = Options { random: seed, ..Options::default() };
+    let options = Options { random: seed, ordering: Some(planner::Ordering::Contiguous), ..Options::default() };
     let outcome = planner::plan(&d.domain, init.clone(), tasks, &options).expect("plan");
     let Some(plan) = outcome.plans.first() else { return false };
     if plan.actions.is_empty() {
