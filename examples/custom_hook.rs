@@ -60,7 +60,10 @@ fn main() {
     )
     .expect("planning");
     let plan = &outcome.plans[0];
-    println!("{}", htnc::output::plan::View { domain: &d.domain, problem: "parcel", outcome: &outcome }.text());
+    println!(
+        "{}",
+        htnc::output::plan::View { domain: &d.domain, problem: "parcel", outcome: &outcome, stats: None }.text()
+    );
 
     // Bottom-up: the same hook decides, in the state before the first action, why those
     // flights were made.

@@ -161,6 +161,7 @@ fn every_bundled_problem_of_blocks_and_monroe_plans_to_a_plan_that_verifies() {
                         domain: &d.domain,
                         problem: p.problem.name.as_str(),
                         outcome: &outcome,
+                        stats: None,
                     }
                     .json(),
                 )

@@ -73,3 +73,23 @@ fn the_loop_check_ends_a_search_that_circles() {
     let run = common::htnc(&["plan", circle, circle, "--max-depth", "50"]);
     assert!(run.stdout.contains("depth limit"), "{}", run.stdout);
 }
+
+#[test]
+fn stats_count_what_the_search_did() {
+    let circle = "tests/cases/po/circle.htn";
+    let run = common::htnc(&["plan", circle, circle, "--loop-check", "--stats", "--format", "json"]);
+    let json: serde_json::Value = serde_json::from_str(&run.stdout).expect("JSON");
+    let stats = &json["stats"];
+    assert!(stats["loops_pruned"].as_u64() >= Some(1), "{stats}");
+    assert!(stats["backtracks"].as_u64() >= Some(1), "{stats}");
+    assert!(stats["peak_memory_bytes"].as_u64() > Some(0), "{stats}");
+    // Two pairs of two steps: 4 actions and 7 reductions on the way to the first plan.
+    let run = common::htnc(&["plan", PAIRS, PAIRS, "--stats"]);
+    assert!(
+        run.stdout.contains("stats: 11 nodes expanded, 0 backtracks, 0 loops pruned, peak memory "),
+        "{}",
+        run.stdout
+    );
+    let plain = common::htnc(&["plan", PAIRS, PAIRS, "--format", "json"]);
+    assert!(!plain.stdout.contains("\"stats\""), "only with --stats");
+}

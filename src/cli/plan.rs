@@ -41,6 +41,9 @@ pub struct Plan {
     final_state: bool,
     #[command(flatten)]
     choices: common::Choices,
+    /// Also report what the search did: nodes expanded, backtracks, loops pruned, peak memory.
+    #[arg(long)]
+    stats: bool,
     /// Output format (`ipc`: the IPC 2020 HTN plan format, one block per plan).
     #[arg(long, value_enum, default_value = "text")]
     format: PlanFormat,
@@ -88,7 +91,8 @@ impl Plan {
                 return Ok(ExitCode::from(1));
             }
         };
-        let view = View { domain: &d.domain, problem: p.problem.name.as_str(), outcome: &outcome };
+        let stats = self.stats.then(htnc::eval::peak_memory);
+        let view = View { domain: &d.domain, problem: p.problem.name.as_str(), outcome: &outcome, stats };
         let out = match self.format {
             PlanFormat::Text => view.text(),
             PlanFormat::Json => common::json(&view.json()),

@@ -57,7 +57,9 @@ impl View<'_> {
         for i in &im.intentions {
             out.push_str(&format!("  {}\n", intention_text(self.domain, i)));
         }
-        out.push_str(&plan::View { domain: self.domain, problem: "imitation", outcome: &im.outcome }.text());
+        out.push_str(
+            &plan::View { domain: self.domain, problem: "imitation", outcome: &im.outcome, stats: None }.text(),
+        );
         out
     }
 
@@ -65,7 +67,8 @@ impl View<'_> {
     /// `plan` (`actions`, `tree`; absent without a plan), and `failure` when there is none.
     pub fn json(&self) -> Json {
         let im = self.imitation;
-        let outcome = plan::View { domain: self.domain, problem: "imitation", outcome: &im.outcome }.json();
+        let outcome =
+            plan::View { domain: self.domain, problem: "imitation", outcome: &im.outcome, stats: None }.json();
         let outcome = serde_json::to_value(outcome).expect("plans serialise");
         let plan = im.outcome.plans.first().map(|p| {
             serde_json::json!({

@@ -17,6 +17,8 @@ pub struct View<'a> {
     pub problem: &'a str,
     /// The outcome.
     pub outcome: &'a Outcome,
+    /// Whether to show the search's statistics, with the process's peak memory if known.
+    pub stats: Option<Option<u64>>,
 }
 
 fn action(domain: &Domain, t: &GroundTask) -> String {
@@ -55,6 +57,7 @@ impl View<'_> {
             Status::Found | Status::TimedOut if !o.plans.is_empty() => {}
             _ => {
                 out.push_str(&self.failure_text());
+                out.push_str(&self.stats_text());
                 return out;
             }
         }
@@ -77,6 +80,7 @@ impl View<'_> {
                 }
             }
         }
+        out.push_str(&self.stats_text());
         out
     }
 
@@ -128,7 +132,19 @@ impl View<'_> {
                 actions: f.actions,
                 reason: f.reason,
             }),
+            stats: self.stats.map(|peak| StatsJson { search: o.stats, peak_memory_bytes: peak }),
         }
+    }
+
+    /// The statistics line of `--stats`.
+    fn stats_text(&self) -> String {
+        let Some(peak) = self.stats else { return String::new() };
+        let s = self.outcome.stats;
+        let memory = peak.map_or("unknown".to_string(), |b| format!("{:.1} MiB", b as f64 / 1048576.0));
+        format!(
+            "stats: {} nodes expanded, {} backtracks, {} loops pruned, peak memory {memory}\n",
+            s.nodes_expanded, s.backtracks, s.loops_pruned
+        )
     }
 
     /// DOT: each plan's tree as a cluster.
@@ -155,6 +171,15 @@ pub struct PlanJson {
     plans: Vec<PlanEntry>,
     #[serde(skip_serializing_if = "Option::is_none")]
     failure: Option<FailureJson>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    stats: Option<StatsJson>,
+}
+
+#[derive(Serialize)]
+struct StatsJson {
+    #[serde(flatten)]
+    search: crate::planner::Stats,
+    peak_memory_bytes: Option<u64>,
 }
 
 #[derive(Serialize)]

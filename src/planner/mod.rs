@@ -164,6 +164,29 @@ pub struct Outcome {
     pub failure: Option<Failure>,
     /// Wall time spent.
     pub elapsed: Duration,
+    /// What the search did.
+    pub stats: Stats,
+}
+
+/// What a search did (`htnc plan --stats`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct Stats {
+    /// Steps forward: actions applied and compound tasks reduced.
+    pub nodes_expanded: u64,
+    /// Steps taken back.
+    pub backtracks: u64,
+    /// Reductions pruned by the loop check.
+    pub loops_pruned: u64,
+}
+
+impl Stats {
+    fn add(self, o: Stats) -> Stats {
+        Stats {
+            nodes_expanded: self.nodes_expanded + o.nodes_expanded,
+            backtracks: self.backtracks + o.backtracks,
+            loops_pruned: self.loops_pruned + o.loops_pruned,
+        }
+    }
 }
 
 /// Why planning could not run to an answer.
@@ -238,6 +261,7 @@ pub fn plan_problem(domain: &Domain, problem: &Problem, options: &Options) -> Re
     let mut env = Env::new();
     let base = env.push_frame(bindings.vars.len());
     let mut last: Option<Outcome> = None;
+    let mut stats = Stats::default();
     let mut error = None;
     let flow = eval.satisfy(&mut env, &bindings.cond, base, &mut |env| {
         let roots = match reductions::ground_all(&eval, env, base, problem.tasks.tasks()) {
@@ -245,8 +269,10 @@ pub fn plan_problem(domain: &Domain, problem: &Problem, options: &Options) -> Re
             Err(e) => return crate::logic::Stop::fail(e),
         };
         match run(domain, &init, roots, &problem.tasks, goal, options, deadline, started) {
-            Ok(outcome) => {
+            Ok(mut outcome) => {
                 let done = matches!(outcome.status, Status::Found | Status::TimedOut);
+                stats = stats.add(outcome.stats);
+                outcome.stats = stats;
                 last = Some(outcome);
                 if done {
                     std::ops::ControlFlow::Break(crate::logic::Stop::Done)
@@ -266,7 +292,13 @@ pub fn plan_problem(domain: &Domain, problem: &Problem, options: &Options) -> Re
     if let Some(e) = error {
         return Err(e);
     }
-    Ok(last.unwrap_or(Outcome { status: Status::NoPlan, plans: Vec::new(), failure: None, elapsed: started.elapsed() }))
+    Ok(last.unwrap_or(Outcome {
+        status: Status::NoPlan,
+        plans: Vec::new(),
+        failure: None,
+        elapsed: started.elapsed(),
+        stats,
+    }))
 }
 
 fn finish(
@@ -282,5 +314,6 @@ fn finish(
         _ => Status::NoPlan,
     };
     let failure = if search.plans.is_empty() { search.failure.take() } else { None };
-    Ok(Outcome { status, plans: std::mem::take(&mut search.plans), failure, elapsed: started.elapsed() })
+    let stats = search.stats;
+    Ok(Outcome { status, plans: std::mem::take(&mut search.plans), failure, elapsed: started.elapsed(), stats })
 }

@@ -59,8 +59,8 @@ pub struct Search<'d> {
     blocked: Vec<u32>,
     /// Whether a task reduced in the same state as an ancestor of its own is pruned.
     loop_check: bool,
-    /// Reductions pruned as cycles.
-    pub loops: u64,
+    /// What the search did.
+    pub stats: super::Stats,
     deadline: Deadline,
     steps: u64,
     /// Plans found, in order.
@@ -113,7 +113,7 @@ impl<'d> Search<'d> {
             rng: options.random.map(rand::SeedableRng::seed_from_u64),
             blocked: Vec::new(),
             loop_check: options.loop_check.unwrap_or(domain.language == crate::source::Language::Hddl),
-            loops: 0,
+            stats: super::Stats::default(),
             deadline,
             steps: 0,
             plans: Vec::new(),
@@ -144,7 +144,9 @@ impl<'d> Search<'d> {
                     continue;
                 }
                 forward = matches!(self.next_task()?, Step::Extended);
+                self.stats.nodes_expanded += u64::from(forward);
             } else if self.retry()? {
+                self.stats.nodes_expanded += 1;
                 forward = true;
             } else {
                 return Ok(());
@@ -227,7 +229,7 @@ impl<'d> Search<'d> {
             return Ok(Step::Failed);
         }
         if self.loop_check && self.repeats_an_ancestor(slot) {
-            self.loops += 1;
+            self.stats.loops_pruned += 1;
             self.fail(slot, Reason::Loop);
             return Ok(Step::Failed);
         }
@@ -280,6 +282,7 @@ impl<'d> Search<'d> {
     /// Backtracks to the most recent alternative and takes it; false when none is left.
     fn retry(&mut self) -> Result<bool, Halt> {
         while let Some(frame) = self.frames.pop() {
+            self.stats.backtracks += 1;
             match frame {
                 Frame::Apply { slot, undo, mark, cost, blocked } => {
                     self.blocked = blocked;
