@@ -49,13 +49,16 @@ fn bench(c: &mut Criterion) {
             (facts(&init), Network::sequence(vec![TaskTemplate { task, args, span: Default::default() }]))
         })
         .collect();
-    c.bench_function("plan/monroe-100-goals", |b| {
-        b.iter(|| {
-            for (init, goal) in &problems {
-                plan(d, State::from_facts(d, init), goal, &Options::default()).expect("plan");
-            }
-        })
-    });
+    for (name, ordering) in [("", None), ("-contiguous", Some(htnc::planner::Ordering::Contiguous))] {
+        let options = Options { ordering, ..Options::default() };
+        c.bench_function(&format!("plan/monroe-100-goals{name}"), |b| {
+            b.iter(|| {
+                for (init, goal) in &problems {
+                    plan(d, State::from_facts(d, init), goal, &options).expect("plan");
+                }
+            })
+        });
+    }
 }
 
 criterion_group!(benches, bench);
