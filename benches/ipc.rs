@@ -40,11 +40,7 @@ fn problems(root: &Path) -> Vec<(PathBuf, PathBuf)> {
 fn bench(c: &mut Criterion) {
     let Some(root) = common::corpus("ipc2020", "the IPC 2020 planning benchmarks") else { return };
     for (domain, problem) in problems(&root) {
-        let loaded = htnc::load(
-            vec![htnc::Source::read(&domain).expect("read"), htnc::Source::read(&problem).expect("read")],
-            &htnc::Hooks::builtin(),
-        );
-        assert!(!loaded.has_errors(), "{} does not load", problem.display());
+        let loaded = common::load(&[&domain.display().to_string(), &problem.display().to_string()]);
         let (d, p) = (&loaded.domains[0].domain, &loaded.problems[0].problem);
         let name = problem.strip_prefix(&root).unwrap_or(&problem).display().to_string();
         for (setting, loop_check) in [("loop-check", true), ("no-loop-check", false)] {
