@@ -93,3 +93,20 @@ fn stats_count_what_the_search_did() {
     let plain = common::htnc(&["plan", PAIRS, PAIRS, "--format", "json"]);
     assert!(!plain.stdout.contains("\"stats\""), "only with --stats");
 }
+
+#[test]
+fn subtree_first_searches_contiguously_then_interleaved_and_counts_both() {
+    let turns = "tests/cases/po/turns.htn";
+    let nodes = |ordering: &str| {
+        let run = common::htnc(&["plan", turns, turns, "--ordering", ordering, "--stats", "--format", "json"]);
+        let json: serde_json::Value = serde_json::from_str(&run.stdout).expect("JSON");
+        (json["plans"].as_array().map_or(0, Vec::len), json["stats"]["nodes_expanded"].as_u64().expect("nodes"))
+    };
+    let (contiguous, interleaved, both) = (nodes("contiguous"), nodes("interleaved"), nodes("subtree-first"));
+    assert_eq!((contiguous.0, interleaved.0, both.0), (0, 1, 1), "only taking turns plans");
+    assert_eq!(both.1, contiguous.1 + interleaved.1);
+    assert_eq!(
+        names(&actions(&["plan", turns, turns, "--ordering", "subtree-first"])[0]),
+        "!a one; !b one; !a two; !b two"
+    );
+}

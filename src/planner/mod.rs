@@ -209,7 +209,7 @@ pub fn plan(domain: &Domain, init: State, tasks: &Network, options: &Options) ->
     let eval = Evaluator::new(domain, &eval_state);
     let roots = reductions::ground_all(&eval, &Env::new(), 0, tasks.tasks())?;
     let deadline = Deadline::after(started, options.timeout);
-    run(domain, &init, roots, tasks, None, options, deadline, started)
+    run(domain, init, roots, tasks, None, options, deadline, started)
 }
 
 /// Searches, and for `SubtreeFirst` searches contiguously first, then interleaved (without
@@ -217,7 +217,7 @@ pub fn plan(domain: &Domain, init: State, tasks: &Network, options: &Options) ->
 #[allow(clippy::too_many_arguments)]
 fn run(
     domain: &Domain,
-    init: &State,
+    init: State,
     roots: Vec<GroundTask>,
     network: &Network,
     goal: Option<&crate::ir::Clause>,
@@ -225,22 +225,26 @@ fn run(
     deadline: Deadline,
     started: Instant,
 ) -> Result<Outcome, PlanError> {
-    let mut search = search::Search::new(domain, init.clone(), roots.clone(), network, goal, options, deadline);
+    let two_phases = options.ordering.unwrap_or_else(|| Ordering::of(domain)) == Ordering::SubtreeFirst;
+    // Only the two-phase search needs the start again.
+    let again = two_phases.then(|| (init.clone(), roots.clone()));
+    let mut search = search::Search::new(domain, init, roots, network, goal, options, deadline);
     let halted = search.run().err();
     let first = finish(search, halted, started)?;
-    let two_phases = options.ordering.unwrap_or_else(|| Ordering::of(domain)) == Ordering::SubtreeFirst;
-    if !two_phases || first.plans.len() >= options.plans || first.status == Status::TimedOut {
+    let Some((init, roots)) = again else { return Ok(first) };
+    if first.plans.len() >= options.plans || first.status == Status::TimedOut {
         return Ok(first);
     }
     let interleaved = Options { ordering: Some(Ordering::Interleaved), ..options.clone() };
-    let mut search = search::Search::new(domain, init.clone(), roots, network, goal, &interleaved, deadline);
+    let mut search = search::Search::new(domain, init, roots, network, goal, &interleaved, deadline);
     search.plans = first.plans.clone();
     let halted = search.run().err();
     let second = finish(search, halted, started)?;
+    let stats = first.stats.add(second.stats);
     Ok(if second.plans.is_empty() && first.failure.is_some() {
-        Outcome { elapsed: second.elapsed, ..first }
+        Outcome { elapsed: second.elapsed, stats, ..first }
     } else {
-        second
+        Outcome { stats, ..second }
     })
 }
 
@@ -255,7 +259,7 @@ pub fn plan_problem(domain: &Domain, problem: &Problem, options: &Options) -> Re
     let Some(bindings) = &problem.bindings else {
         let eval = Evaluator::new(domain, &init);
         let roots = reductions::ground_all(&eval, &Env::new(), 0, problem.tasks.tasks())?;
-        return run(domain, &init, roots, &problem.tasks, goal, options, deadline, started);
+        return run(domain, init, roots, &problem.tasks, goal, options, deadline, started);
     };
     let eval = Evaluator::new(domain, &init);
     let mut env = Env::new();
@@ -268,7 +272,7 @@ pub fn plan_problem(domain: &Domain, problem: &Problem, options: &Options) -> Re
             Ok(r) => r,
             Err(e) => return crate::logic::Stop::fail(e),
         };
-        match run(domain, &init, roots, &problem.tasks, goal, options, deadline, started) {
+        match run(domain, init.clone(), roots, &problem.tasks, goal, options, deadline, started) {
             Ok(mut outcome) => {
                 let done = matches!(outcome.status, Status::Found | Status::TimedOut);
                 stats = stats.add(outcome.stats);
