@@ -225,3 +225,20 @@ fn axiom_recursion_is_reported_not_overflowed() {
     assert_eq!(run.code, 1, "{}", run.stderr);
     assert!(run.stderr.contains("htnc::eval::axiom_recursion"), "{}", run.stderr);
 }
+
+#[test]
+fn timings_say_where_the_time_went() {
+    let run =
+        common::htnc(&["explain", "domains/baxter.htn", "examples/dock-demo.json", "--timings", "--format", "json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let json: serde_json::Value = serde_json::from_str(&run.stdout).expect("JSON");
+    for phase in ["read", "compile", "explain", "render"] {
+        assert!(json["timings"][phase].as_f64().is_some_and(|s| s >= 0.0), "{phase}: {}", json["timings"]);
+    }
+    assert!(json["covers"].is_array(), "the explanation is still there");
+    let run = common::htnc(&["plan", "domains/blocks.htn", "examples/blocks-problem.htn", "--timings"]);
+    let last = run.stdout.lines().last().unwrap_or_default();
+    assert!(last.starts_with("timings: read ") && last.contains(", plan ") && last.ends_with(" s"), "{last}");
+    let plain = common::htnc(&["plan", "domains/blocks.htn", "examples/blocks-problem.htn", "--format", "json"]);
+    assert!(!plain.stdout.contains("timings"), "only when asked");
+}

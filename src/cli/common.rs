@@ -41,8 +41,63 @@ pub fn read(path: &Path) -> Result<Source, CliError> {
 
 /// Loads files with the built-in hooks.
 pub fn load(paths: &[PathBuf]) -> Result<Loaded, CliError> {
+    load_timed(paths, &mut Timings::start())
+}
+
+/// `load`, timing the reading and the compiling.
+pub fn load_timed(paths: &[PathBuf], timings: &mut Timings) -> Result<Loaded, CliError> {
     let sources = paths.iter().map(|p| read(p)).collect::<Result<Vec<_>, _>>()?;
-    Ok(htnc::load(sources, &Hooks::builtin()))
+    timings.lap("read");
+    let loaded = htnc::load(sources, &Hooks::builtin());
+    timings.lap("compile");
+    Ok(loaded)
+}
+
+/// Seconds per phase of one command, for `--timings`: each lap is the time since the last.
+#[derive(Debug)]
+pub struct Timings {
+    last: std::time::Instant,
+    phases: Vec<(&'static str, f64)>,
+}
+
+impl Timings {
+    /// Starts the clock.
+    pub fn start() -> Timings {
+        Timings { last: std::time::Instant::now(), phases: Vec::new() }
+    }
+
+    /// Adds the time since the last lap to `phase`.
+    pub fn lap(&mut self, phase: &'static str) {
+        let now = std::time::Instant::now();
+        let seconds = (now - self.last).as_secs_f64();
+        self.last = now;
+        match self.phases.iter_mut().find(|(p, _)| *p == phase) {
+            Some((_, s)) => *s += seconds,
+            None => self.phases.push((phase, seconds)),
+        }
+    }
+
+    /// `{"read": S, "compile": S, …}`.
+    pub fn json(&self) -> serde_json::Value {
+        self.phases.iter().map(|(p, s)| (p.to_string(), serde_json::json!(s))).collect::<serde_json::Map<_, _>>().into()
+    }
+
+    /// `timings: read S s, compile S s, …`.
+    pub fn text(&self) -> String {
+        let parts: Vec<String> = self.phases.iter().map(|(p, s)| format!("{p} {s:.6} s")).collect();
+        format!("timings: {}\n", parts.join(", "))
+    }
+
+    /// Renders `value` as JSON with the timings (the render phase closed first) under
+    /// `timings`.
+    pub fn json_with(&mut self, value: impl serde::Serialize) -> String {
+        let mut v = serde_json::to_value(value).unwrap_or(serde_json::Value::Null);
+        self.lap("render");
+        if let Some(map) = v.as_object_mut() {
+            map.insert("timings".to_string(), self.json());
+        }
+        json(&v)
+    }
 }
 
 /// The style for stderr: fancy on a terminal, plain when piped.
@@ -89,9 +144,18 @@ pub fn load_domain(path: &Path) -> Result<Option<Loaded>, CliError> {
 /// Loads a domain file, and a problem file with it if given; `None` when the diagnostics
 /// (printed) include an error.
 pub fn load_domain_with(path: &Path, problem: Option<&Path>) -> Result<Option<Loaded>, CliError> {
+    load_domain_timed(path, problem, &mut Timings::start())
+}
+
+/// `load_domain_with`, timing the reading and the compiling.
+pub fn load_domain_timed(
+    path: &Path,
+    problem: Option<&Path>,
+    timings: &mut Timings,
+) -> Result<Option<Loaded>, CliError> {
     let mut paths = vec![path.to_path_buf()];
     paths.extend(problem.map(Path::to_path_buf));
-    let loaded = load(&paths)?;
+    let loaded = load_timed(&paths, timings)?;
     if report(&loaded, false) {
         return Ok(None);
     }

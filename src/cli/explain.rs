@@ -40,11 +40,16 @@ pub struct Explain {
     /// Which problem of --problem's file, when it holds several.
     #[arg(long, requires = "problem")]
     name: Option<String>,
+    /// Also report seconds per phase (read, compile, explain, render): a text line, or
+    /// `timings` in the JSON.
+    #[arg(long)]
+    timings: bool,
 }
 
 impl Explain {
     pub fn run(self) -> Result<ExitCode, CliError> {
-        let Some(loaded) = common::load_domain_with(&self.domain, self.problem.as_deref())? else {
+        let mut timings = common::Timings::start();
+        let Some(loaded) = common::load_domain_timed(&self.domain, self.problem.as_deref(), &mut timings)? else {
             return Ok(ExitCode::from(1));
         };
         let (d, background) = match &self.problem {
@@ -57,6 +62,7 @@ impl Explain {
         let Some(obs) = common::read_observations(&loaded, d, &self.observations, background)? else {
             return Ok(ExitCode::from(1));
         };
+        timings.lap("read");
         let options = Options {
             parsimony: self.parsimony,
             max_covers: self.max_covers,
@@ -70,12 +76,18 @@ impl Explain {
                 return Ok(ExitCode::from(1));
             }
         };
+        timings.lap("explain");
         let view = View { domain: &d.domain, causes: &d.causes, obs: &obs, explanation: &explanation };
-        let out = match self.format {
+        let mut out = match self.format {
             Format::Text => view.text(),
+            Format::Json if self.timings => timings.json_with(view.json()),
             Format::Json => common::json(&view.json()),
             Format::Dot => view.dot(),
         };
+        if self.timings && self.format == Format::Text {
+            timings.lap("render");
+            out.push_str(&timings.text());
+        }
         common::print(&out)?;
         Ok(ExitCode::SUCCESS)
     }

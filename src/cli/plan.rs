@@ -44,6 +44,10 @@ pub struct Plan {
     /// Also report what the search did: nodes expanded, backtracks, loops pruned, peak memory.
     #[arg(long)]
     stats: bool,
+    /// Also report seconds per phase (read, compile, plan, render): a text line, or `timings`
+    /// in the JSON.
+    #[arg(long)]
+    timings: bool,
     /// Output format (`ipc`: the IPC 2020 HTN plan format, one block per plan).
     #[arg(long, value_enum, default_value = "text")]
     format: PlanFormat,
@@ -67,7 +71,8 @@ impl Plan {
         if self.all == Some(0) {
             return Err(CliError::Usage("--all needs at least 1".to_string()));
         }
-        let loaded = common::load(&[self.domain.clone(), self.problem.clone()])?;
+        let mut timings = common::Timings::start();
+        let loaded = common::load_timed(&[self.domain.clone(), self.problem.clone()], &mut timings)?;
         if common::report(&loaded, false) {
             return Ok(ExitCode::from(1));
         }
@@ -91,10 +96,12 @@ impl Plan {
                 return Ok(ExitCode::from(1));
             }
         };
+        timings.lap("plan");
         let stats = self.stats.then(htnc::eval::peak_memory);
         let view = View { domain: &d.domain, problem: p.problem.name.as_str(), outcome: &outcome, stats };
-        let out = match self.format {
+        let mut out = match self.format {
             PlanFormat::Text => view.text(),
+            PlanFormat::Json if self.timings => timings.json_with(view.json()),
             PlanFormat::Json => common::json(&view.json()),
             PlanFormat::Dot => view.dot(),
             PlanFormat::Ipc if outcome.plans.is_empty() => {
@@ -109,6 +116,10 @@ impl Plan {
                 }
             },
         };
+        if self.timings && self.format == PlanFormat::Text {
+            timings.lap("render");
+            out.push_str(&timings.text());
+        }
         common::print(&out)?;
         Ok(if outcome.plans.is_empty() { ExitCode::from(1) } else { ExitCode::SUCCESS })
     }
