@@ -241,4 +241,15 @@ fn timings_say_where_the_time_went() {
     assert!(last.starts_with("timings: read ") && last.contains(", plan ") && last.ends_with(" s"), "{last}");
     let plain = common::htnc(&["plan", "domains/blocks.htn", "examples/blocks-problem.htn", "--format", "json"]);
     assert!(!plain.stdout.contains("timings"), "only when asked");
+    let run = common::htnc(&[
+        "imitate",
+        "domains/baxter.htn",
+        "examples/dock-demo.json",
+        "examples/dock-scene.json",
+        "--timings",
+        "--format",
+        "json",
+    ]);
+    let json: serde_json::Value = serde_json::from_str(&run.stdout).expect("JSON");
+    assert!(json["timings"]["imitate"].as_f64().is_some(), "{}", json["timings"]);
 }

@@ -34,6 +34,10 @@ pub struct Imitate {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
+    /// Also report seconds per phase (read, compile, imitate, render): a text line, or
+    /// `timings` in the JSON.
+    #[arg(long)]
+    timings: bool,
 }
 
 /// Add the skill a demonstration shows to the domain as a new method.
@@ -126,23 +130,33 @@ fn domain_error(loaded: &Loaded, d: &htnc::CompiledDomain, e: &ImitationError) -
 
 impl Imitate {
     pub fn run(self) -> Result<ExitCode, CliError> {
-        let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
+        let mut timings = common::Timings::start();
+        let Some(loaded) = common::load_domain_timed(&self.domain, None, &mut timings)? else {
+            return Ok(ExitCode::from(1));
+        };
         let d = &loaded.domains[0];
         let Some(obs) = common::read_observations(&loaded, d, &self.demo, &[])? else { return Ok(ExitCode::from(1)) };
         let profile = or_exit!(profile(self.profile.as_deref(), Some(&self.domain))?);
         let demo = or_exit!(demo_scene(&common::read(&self.demo)?, self.demo_scene.as_deref(), &profile)?);
         let scene = or_exit!(read_scene(&self.scene, &profile)?);
+        timings.lap("read");
         let options = planner::Options { timeout: self.timeout, ..planner::Options::default() };
         let im = match imitation::imitate(d, &obs, &demo, &scene, &profile, &options) {
             Ok(im) => im,
             Err(e) => return Ok(domain_error(&loaded, d, &e)),
         };
+        timings.lap("imitate");
         let view = View { domain: &d.domain, imitation: &im };
-        let out = match self.format {
+        let mut out = match self.format {
             Format::Text => view.text(),
+            Format::Json if self.timings => timings.json_with(view.json()),
             Format::Json => common::json(&view.json()),
             Format::Dot => view.dot(),
         };
+        if self.timings && self.format == Format::Text {
+            timings.lap("render");
+            out.push_str(&timings.text());
+        }
         common::print(&out)?;
         Ok(if im.outcome.status == Status::Found { ExitCode::SUCCESS } else { ExitCode::from(2) })
     }
