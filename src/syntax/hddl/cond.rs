@@ -18,9 +18,22 @@ pub(super) fn type_literal(t: &Typed) -> Cond {
     })
 }
 
-/// A precondition for a clause with these typed parameters: the positive literals of `pre`
-/// first, then a type literal per parameter, then the rest of `pre`, then `constraints`.
-pub(super) fn precondition(params: &[Typed], pre: Option<Cond>, constraints: Option<Cond>, span: Span) -> Cond {
+/// A precondition for a clause with these typed parameters, `known` of them bound when it is
+/// evaluated (a method's task arguments; all of an action's). The order fixes how satisfiers
+/// are searched, so it is chosen for selectivity: the positive literals, each in turn the one
+/// with the most arguments already known (constants, known parameters, variables an earlier
+/// literal binds), ties in written order; the type checks of known parameters before them (they
+/// reject a method at once), of the others after them (checking a literal's binding there
+/// costs less than checking it before a later literal rejects it, and a parameter no literal
+/// binds is enumerated from its type); then the rest of `pre` (negations, comparisons,
+/// `forall`) and `constraints`, whose variables are bound by then.
+pub(super) fn precondition(
+    params: &[Typed],
+    known: &[String],
+    pre: Option<Cond>,
+    constraints: Option<Cond>,
+    span: Span,
+) -> Cond {
     let mut positive = Vec::new();
     let mut rest = Vec::new();
     let mut split = |c: Cond| {
@@ -28,7 +41,7 @@ pub(super) fn precondition(params: &[Typed], pre: Option<Cond>, constraints: Opt
         while let Some(c) = stack.pop() {
             match c {
                 Cond::And(items, _) => stack.extend(items.into_iter().rev()),
-                Cond::Atom(a) => positive.push(Cond::Atom(a)),
+                Cond::Atom(a) => positive.push(a),
                 other => rest.push(other),
             }
         }
@@ -36,11 +49,34 @@ pub(super) fn precondition(params: &[Typed], pre: Option<Cond>, constraints: Opt
     if let Some(pre) = pre {
         split(pre);
     }
-    let mut all = positive;
-    all.extend(params.iter().map(type_literal));
+    let mut bound: Vec<String> = known.to_vec();
+    let mut typed = vec![false; params.len()];
+    let mut all = Vec::new();
+    type_checks(params, &bound, &mut typed, &mut all);
+    while !positive.is_empty() {
+        let score = |a: &Atom| a.args.iter().filter(|t| !matches!(t, Term::Var(v) if !bound.contains(&v.text))).count();
+        let best = (0..positive.len()).max_by_key(|&i| (score(&positive[i]), std::cmp::Reverse(i))).unwrap_or(0);
+        let atom = positive.remove(best);
+        bound.extend(atom.args.iter().filter_map(|t| match t {
+            Term::Var(v) => Some(v.text.clone()),
+            _ => None,
+        }));
+        all.push(Cond::Atom(atom));
+    }
+    all.extend(params.iter().zip(&typed).filter(|(_, done)| !**done).map(|(p, _)| type_literal(p)));
     all.extend(rest);
     all.extend(constraints);
     Cond::And(all, span)
+}
+
+/// Appends the type checks of the parameters bound so far.
+fn type_checks(params: &[Typed], bound: &[String], typed: &mut [bool], out: &mut Vec<Cond>) {
+    for (p, done) in params.iter().zip(typed.iter_mut()) {
+        if !*done && bound.contains(&p.name.text) {
+            *done = true;
+            out.push(type_literal(p));
+        }
+    }
 }
 
 impl Reader<'_> {

@@ -177,7 +177,16 @@ fn method(r: &mut Reader<'_>, form: &Sexp, parts: &[Sexp], seen: &mut Vec<Name>)
         return None;
     }
     let (pre, constraints) = (pre.flatten(), constraints.flatten());
-    let pre = precondition(&params, pre, constraints, form.span);
+    let known: Vec<String> = head.as_ref().map_or_else(Vec::new, |h| {
+        h.args
+            .iter()
+            .filter_map(|t| match t {
+                Term::Var(v) => Some(v.text.clone()),
+                _ => None,
+            })
+            .collect()
+    });
+    let pre = precondition(&params, &known, pre, constraints, form.span);
     let branch = Branch { label: Some(label), pre, subtasks: subtasks?, span: form.span };
     Some(Method { head: head?, branches: vec![branch], span: form.span })
 }
@@ -234,7 +243,9 @@ fn action(r: &mut Reader<'_>, form: &Sexp, parts: &[Sexp]) -> Option<Operator> {
     {
         return None;
     }
-    let pre = precondition(&params, pre, None, form.span);
+    // An action's arguments all come from the subtask that calls it.
+    let known: Vec<String> = params.iter().map(|p| p.name.text.clone()).collect();
+    let pre = precondition(&params, &known, pre, None, form.span);
     let head = Atom { name, args: vars(&params), span: form.span };
     Some(Operator { head, pre, delete, add, cost: None, span: form.span })
 }

@@ -125,6 +125,6 @@ fn htn(r: &mut Reader<'_>, form: &Sexp, parts: &[Sexp]) -> Option<Htn> {
     };
     let net = super::domain::network(r, &given, &scope, form.span)?;
     let bindings =
-        (!params.is_empty() || constraints.is_some()).then(|| precondition(&params, None, constraints, form.span));
+        (!params.is_empty() || constraints.is_some()).then(|| precondition(&params, &[], None, constraints, form.span));
     Some((net, params.into_iter().map(|p| p.name).collect(), bindings))
 }
