@@ -110,3 +110,65 @@ fn subtree_first_searches_contiguously_then_interleaved_and_counts_both() {
         "!a one; !b one; !a two; !b two"
     );
 }
+
+/// A random small domain of primitives `!pK` (no preconditions, each leaving a fact) and
+/// compound tasks `cK`, each method an ordered or unordered list of children.
+fn random_domain(methods: &[(u8, bool, Vec<u8>)]) -> String {
+    let mut items: Vec<String> = (0..3).map(|p| format!("(:operator (!p{p}) () () ((done p{p})))")).collect();
+    for (task, unordered, children) in methods {
+        let kids: Vec<String> = children
+            .iter()
+            .map(|&c| if c % 3 == 0 { format!("(c{})", (c / 3) % 3) } else { format!("(!p{})", c % 3) })
+            .collect();
+        let list =
+            if *unordered { format!("(:unordered {})", kids.join(" ")) } else { format!("({})", kids.join(" ")) };
+        items.push(format!("(:method (c{}) m{} () {list})", task % 3, items.len()));
+    }
+    format!("(defdomain random ({}))\n(defproblem p random () ((c0)))", items.join("\n"))
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+    /// Every plan of the interleaving planner verifies against the domain's ordering
+    /// constraints, none is listed twice, and every contiguous plan is among them.
+    #[test]
+    fn interleaved_plans_verify_and_include_the_contiguous_ones(
+        methods in proptest::collection::vec(
+            (0u8..3, proptest::bool::ANY, proptest::collection::vec(0u8..9, 1..4)), 1..5),
+    ) {
+        use htnc::planner::{Options, Ordering, Status};
+        let text = random_domain(&methods);
+        let loaded = htnc::load(vec![htnc::Source::new("random.htn", text.as_str())], &htnc::Hooks::builtin());
+        if loaded.has_errors() || loaded.problems.is_empty() {
+            return Ok(());
+        }
+        let (d, p) = (&loaded.domains[0].domain, &loaded.problems[0].problem);
+        let run = |ordering| {
+            let options = Options {
+                plans: 50,
+                ordering: Some(ordering),
+                max_depth: Some(6),
+                timeout: Some(std::time::Duration::from_secs(2)),
+                ..Options::default()
+            };
+            htnc::planner::plan_problem(d, p, &options).expect("plan")
+        };
+        let interleaved = run(Ordering::Interleaved);
+        if interleaved.status == Status::TimedOut || interleaved.plans.len() == 50 {
+            return Ok(());
+        }
+        let text_of = |plan: &htnc::planner::Plan| htnc::output::ipc::plans(d, p, std::slice::from_ref(plan)).expect("IPC");
+        let mut seen = Vec::new();
+        for plan in &interleaved.plans {
+            let ipc = text_of(plan);
+            let hierarchy = htnc::verify::plans(&htnc::Source::new("plan", ipc.as_str())).expect("readable");
+            let violations = htnc::verify::verify(d, p, &hierarchy[0]);
+            proptest::prop_assert!(violations.is_empty(), "{text}\n{ipc}\n{violations:?}");
+            proptest::prop_assert!(!seen.contains(&ipc), "listed twice:\n{ipc}");
+            seen.push(ipc);
+        }
+        for plan in &run(Ordering::Contiguous).plans {
+            proptest::prop_assert!(seen.contains(&text_of(plan)), "{text}\na contiguous plan the interleaved search missed");
+        }
+    }
+}
