@@ -4,6 +4,7 @@
 
 use htnc::diagnostics::{Style, render};
 use htnc::explain::{Options, Parsimony};
+use htnc::planner::Ordering;
 use htnc::{Hooks, Source};
 
 const BLOCKS: &str = include_str!("../domains/blocks.htn");
@@ -14,7 +15,7 @@ const BAXTER_PROFILE: &str = include_str!("../domains/baxter.scene.json");
 const ROOMS: &str = include_str!("../examples/rooms-domain.hddl");
 const ROOMS_PROBLEM: &str = include_str!("../examples/rooms-problem.hddl");
 
-/// A `.htn` text: read, check, compile both tables, render every diagnostic.
+/// A `.htn` text: read, check, compile both tables, render every diagnostic, plan every problem.
 pub fn read_htn(text: &str) {
     let loaded = htnc::load(vec![Source::new("input.htn", text)], &Hooks::builtin());
     for (i, d) in &loaded.diagnostics {
@@ -24,6 +25,25 @@ pub fn read_htn(text: &str) {
     for d in &loaded.domains {
         let _ = htnc::output::tables::planner_json(&d.domain);
         let _ = htnc::output::tables::causes_text(&d.domain, &d.causes);
+    }
+    // Every problem planned briefly in each order, with and without the loop check, a few
+    // plans each (the agenda's undo log is exercised by backtracking and by duplicates).
+    for p in &loaded.problems {
+        let d = &loaded.domains[p.domain].domain;
+        for ordering in [Ordering::Interleaved, Ordering::SubtreeFirst, Ordering::Contiguous] {
+            let options = htnc::planner::Options {
+                plans: 3,
+                ordering: Some(ordering),
+                loop_check: Some(ordering != Ordering::Contiguous),
+                max_depth: Some(50),
+                timeout: Some(std::time::Duration::from_millis(20)),
+                ..Default::default()
+            };
+            if let Ok(outcome) = htnc::planner::plan_problem(d, &p.problem, &options) {
+                let _ = htnc::output::plan::View { domain: d, problem: "fuzz", outcome: &outcome, stats: Some(None) }
+                    .text();
+            }
+        }
     }
 }
 
