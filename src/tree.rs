@@ -73,19 +73,41 @@ impl Tree {
 
     /// Whether its actions are one run with no other action among them.
     pub fn is_contiguous(&self) -> bool {
-        self.leaves().len() as u32 == self.end() - self.start()
+        self.leaf_count() == self.end() - self.start()
+    }
+
+    /// How many actions it covers.
+    fn leaf_count(&self) -> u32 {
+        let mut count = 0;
+        let mut stack = vec![self];
+        while let Some(t) = stack.pop() {
+            match t {
+                Tree::Action { .. } => count += 1,
+                Tree::Task { children, .. } => stack.extend(children),
+            }
+        }
+        count
     }
 
     /// Whether the actions of some node of the tree are not one run (the subtrees of
-    /// unordered subtasks interleave).
+    /// unordered subtasks interleave). One pass: each node's action count, children first.
     pub fn is_interleaved(&self) -> bool {
-        let mut stack = vec![self];
-        while let Some(t) = stack.pop() {
-            if let Tree::Task { children, .. } = t {
-                if !t.is_contiguous() {
-                    return true;
+        let mut counts: Vec<u32> = Vec::new();
+        let mut stack: Vec<(&Tree, bool)> = vec![(self, false)];
+        while let Some((t, expanded)) = stack.pop() {
+            match t {
+                Tree::Action { .. } => counts.push(1),
+                Tree::Task { children, .. } if !expanded => {
+                    stack.push((t, true));
+                    stack.extend(children.iter().map(|c| (c, false)));
                 }
-                stack.extend(children);
+                Tree::Task { children, start, end, .. } => {
+                    let count = counts.split_off(counts.len() - children.len()).iter().sum::<u32>();
+                    if count != end - start {
+                        return true;
+                    }
+                    counts.push(count);
+                }
             }
         }
         false
