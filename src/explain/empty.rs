@@ -15,6 +15,12 @@ pub const MAX_EMPTY_DEPTH: usize = 64;
 /// path can be cut short to the inner one (every node of it is evaluated in the same state).
 pub type Chain = RefCell<Vec<(TaskId, Box<[Value]>)>>;
 
+/// Whether a task is not followed down when looking for an empty decomposition: a primitive
+/// (never empty), or nested past [`MAX_EMPTY_DEPTH`].
+pub fn not_followed(domain: &Domain, task: TaskId, depth: usize) -> bool {
+    depth > MAX_EMPTY_DEPTH || !matches!(domain.tasks[task.index()].kind, TaskKind::Compound(_))
+}
+
 /// Whether a branch can be empty at all: every child is a task that has an empty
 /// decomposition in some state (`nullable`, from the CAUSES analysis).
 pub fn may_be_empty(children: &[TaskTemplate], nullable: &[bool]) -> bool {
@@ -54,7 +60,7 @@ fn empty_in(
     k: &mut dyn FnMut(&mut Env) -> Flow,
 ) -> Flow {
     let domain = s.domain;
-    if depth > MAX_EMPTY_DEPTH || !matches!(domain.tasks[task.task.index()].kind, TaskKind::Compound(_)) {
+    if not_followed(domain, task.task, depth) {
         return ControlFlow::Continue(());
     }
     let eval = Evaluator::new(domain, s.state);

@@ -4,10 +4,10 @@
 use std::ops::ControlFlow;
 
 use super::Observations;
-use super::empty::{MAX_EMPTY_DEPTH, may_be_empty};
+use super::empty::{may_be_empty, not_followed};
 use super::table::{NodeId, Table};
 use crate::causes::Causes;
-use crate::ir::{Domain, TaskKind};
+use crate::ir::Domain;
 use crate::logic::{Env, Evaluator, State, Stop};
 use crate::tree::{Intention, Tree};
 
@@ -121,7 +121,7 @@ fn find_empty(
     chain: &mut Vec<Intention>,
 ) -> Option<(String, Vec<Tree>)> {
     let domain = e.domain;
-    if depth > MAX_EMPTY_DEPTH || !matches!(domain.tasks[task.task.index()].kind, TaskKind::Compound(_)) {
+    if not_followed(domain, task.task, depth) {
         return None;
     }
     let ground = task.args.iter().all(Option::is_some);
