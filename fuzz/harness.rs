@@ -64,6 +64,7 @@ pub fn observations(text: &str) {
                     max_covers: 4,
                     timeout: Some(std::time::Duration::from_millis(100)),
                     max_nodes: 20_000,
+                    ..Options::default()
                 };
                 let _ = htnc::explain::explain(&d.domain, &d.causes, &obs, &options);
             }
@@ -141,6 +142,7 @@ pub fn compile_explain(spec: &Spec) {
         max_covers: 10_000,
         timeout: Some(std::time::Duration::from_millis(200)),
         max_nodes: 50_000,
+        ..Options::default()
     };
     let Ok(e) = htnc::explain::explain(&d.domain, &d.causes, &obs, &options) else { return };
     if e.status == htnc::explain::Status::Complete {

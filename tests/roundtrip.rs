@@ -117,14 +117,14 @@ fn generated_monroe_sessions_are_recognised() {
         serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON");
     assert_eq!(report["sessions"], 60);
     assert_eq!(report["completed"], 60, "{report}");
-    // The generator interleaves (SHOP2's semantics); EXPLAIN's covering trees are contiguous,
-    // so it must find the truth of every session generated sequential.
+    // The generator interleaves (SHOP2's semantics), and so do EXPLAIN's covering trees: the
+    // truth of every session is found, interleaved or not.
     let generated = std::fs::read_to_string(&corpus).expect("corpus");
     let marked = |key: &str| generated.lines().filter(|l| l.contains(&format!("\"{key}\":true"))).count();
     let (sequential, interleaved) = (marked("sequential"), marked("interleaved"));
     assert!(interleaved > 0 && sequential + interleaved <= 60, "{sequential} sequential, {interleaved} interleaved");
     let found = report["truth_in_top_level"]["count"].as_u64().expect("a count") as usize;
-    assert!(found >= sequential, "{found} found, {sequential} sequential: {report}");
+    assert_eq!(found, 60, "{found} found, {sequential} sequential: {report}");
     let lines = std::fs::read_to_string(&sessions).expect("sessions");
     for line in lines.lines() {
         let s: serde_json::Value = serde_json::from_str(line).expect("JSON line");
@@ -202,4 +202,56 @@ fn split_node(node: &serde_json::Value) -> bool {
     let Some(children) = node.get("children").and_then(|c| c.as_array()) else { return false };
     let leaves: Vec<u64> = node["leaves"].as_array().expect("leaves").iter().filter_map(|v| v.as_u64()).collect();
     leaves.windows(2).any(|w| w[1] != w[0] + 1) || children.iter().any(split_node)
+}
+
+/// Plans of the interleaving planner (SHOP2's semantics, the default), explained: each true
+/// tree is among the interleaved covering trees, its root a top-level cover. Random problems
+/// of the bundled Monroe examples and the partial-order cases, random method choices.
+#[test]
+fn interleaved_plans_are_explained_with_their_true_trees() {
+    let mut problems = Vec::new();
+    let sets = [
+        ("domains/monroe.htn", "examples/monroe-problems.htn"),
+        ("tests/cases/po/pairs.htn", "tests/cases/po/pairs.htn"),
+        ("tests/cases/po/crews.htn", "tests/cases/po/crews.htn"),
+        ("tests/cases/po/turns.htn", "tests/cases/po/turns.htn"),
+    ];
+    let loaded: Vec<_> = sets
+        .iter()
+        .map(|(domain, problems)| {
+            let paths = if domain == problems {
+                vec![common::root().join(domain)]
+            } else {
+                vec![common::root().join(domain), common::root().join(problems)]
+            };
+            let l = common::load(&paths);
+            assert!(!l.has_errors(), "{}", common::rendered(&l));
+            l
+        })
+        .collect();
+    for (i, l) in loaded.iter().enumerate() {
+        problems.extend((0..l.problems.len()).map(|p| (i, p)));
+    }
+    let config = ProptestConfig { cases: 240, ..ProptestConfig::default() };
+    let rng = proptest::test_runner::TestRng::deterministic_rng(proptest::test_runner::RngAlgorithm::ChaCha);
+    let mut runner = proptest::test_runner::TestRunner::new_with_rng(config, rng);
+    let (planned, interleaved) = (std::cell::Cell::new(0), std::cell::Cell::new(0));
+    runner
+        .run(&(0..problems.len(), any::<u64>()), |(which, seed)| {
+            let (set, p) = problems[which];
+            let (l, problem) = (&loaded[set], &loaded[set].problems[p]);
+            let d = &l.domains[problem.domain];
+            let init = State::from_facts(&d.domain, &problem.problem.facts);
+            let ordering = htnc::planner::Ordering::Interleaved;
+            if let Some(split) =
+                common::roundtrip::round_trip_with(d, &init, &problem.problem.tasks, Some(seed), ordering)
+            {
+                planned.set(planned.get() + 1);
+                interleaved.set(interleaved.get() + usize::from(split));
+            }
+            Ok(())
+        })
+        .unwrap_or_else(|e| panic!("{e}"));
+    assert!(planned.get() >= 200, "only {} plans checked", planned.get());
+    assert!(interleaved.get() >= 40, "only {} of {} plans interleave", interleaved.get(), planned.get());
 }

@@ -4,6 +4,7 @@
 //! them, with the templates that bind the parent's parameters from the children's arguments.
 
 mod analysis;
+mod interleave;
 
 use indexmap::IndexMap;
 use miette::Diagnostic;
@@ -14,6 +15,7 @@ use crate::ir::{Domain, MethodId, TaskId, TaskTemplate, VarId};
 use crate::source::Span;
 
 pub use analysis::binds;
+pub use interleave::{Interleaving, Step};
 
 /// Orders of one branch's `:unordered` subtasks indexed at most; beyond this only the first
 /// orders (in lexicographic order of positions) are recognised, and a warning says so.
@@ -67,6 +69,9 @@ pub struct Causes {
     pub params: Vec<Vec<BranchParams>>,
     /// Per task, per parameter: may EXPLAIN leave it unknown?
     pub may_be_unknown: Vec<Vec<bool>>,
+    /// What EXPLAIN needs to let subtrees interleave; `None` for a totally ordered domain,
+    /// where no covering tree can interleave.
+    pub interleaving: Option<Interleaving>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -220,6 +225,8 @@ pub fn compile(domain: &Domain) -> Compiled {
     let mut entries = Vec::new();
     let mut by_children: IndexMap<Box<[TaskId]>, Vec<u32>> = IndexMap::new();
     let mut params = Vec::with_capacity(domain.methods.len());
+    // Per entry, which subtask of its branch each kept child is.
+    let mut kept_subtasks: Vec<Box<[usize]>> = Vec::new();
     for (mi, method) in domain.methods.iter().enumerate() {
         let mid = MethodId(mi as u32);
         let mut per_branch = Vec::new();
@@ -257,9 +264,10 @@ pub fn compile(domain: &Domain) -> Compiled {
                     span: branch.span,
                 });
             }
+            let tasks = branch.subtasks.tasks();
             for order in orders {
                 let mut nullable_at: Vec<usize> =
-                    (0..order.len()).filter(|&i| nullable[order[i].task.index()]).collect();
+                    (0..order.len()).filter(|&i| nullable[tasks[order[i]].task.index()]).collect();
                 nullable_at.truncate(MAX_ELIDED);
                 // Every subset of the nullable children may be empty; eliding all of them at
                 // once leaves nothing to observe (that case makes the parent nullable instead).
@@ -268,11 +276,13 @@ pub fn compile(domain: &Domain) -> Compiled {
                         |i: usize| nullable_at.iter().position(|&p| p == i).is_some_and(|bit| mask & (1 << bit) != 0);
                     let mut children = Vec::new();
                     let mut elided = Vec::new();
-                    for (i, t) in order.iter().enumerate() {
+                    let mut kept = Vec::new();
+                    for (i, &t) in order.iter().enumerate() {
                         if elide(i) {
-                            elided.push((children.len(), (*t).clone()));
+                            elided.push((children.len(), tasks[t].clone()));
                         } else {
-                            children.push((*t).clone());
+                            children.push(tasks[t].clone());
+                            kept.push(t);
                         }
                     }
                     if children.is_empty() {
@@ -288,6 +298,7 @@ pub fn compile(domain: &Domain) -> Compiled {
                         elided: elided.into(),
                     });
                     by_children.entry(key).or_default().push(id);
+                    kept_subtasks.push(kept.into());
                 }
             }
         }
@@ -307,5 +318,9 @@ pub fn compile(domain: &Domain) -> Compiled {
         trie[at].entries.extend_from_slice(ids);
     }
     let max_len = by_children.keys().map(|k| k.len()).max().unwrap_or(0);
-    Compiled { causes: Causes { entries, by_children, trie, nullable, max_len, params, may_be_unknown }, diagnostics }
+    let interleaving = Interleaving::build(domain, &entries, &kept_subtasks);
+    Compiled {
+        causes: Causes { entries, by_children, trie, nullable, max_len, params, may_be_unknown, interleaving },
+        diagnostics,
+    }
 }

@@ -33,6 +33,10 @@ pub struct Explain {
     /// Stop after this many seconds and report what was found.
     #[arg(long, value_name = "S", value_parser = common::seconds)]
     timeout: Option<Duration>,
+    /// In a partially ordered domain, allow at most K other observations between the first and
+    /// last leaf of a node whose subtree interleaves (0: no interleaving); default: no bound.
+    #[arg(long, value_name = "K")]
+    max_interleave: Option<usize>,
     /// A problem whose initial state (with its objects' HDDL types) the observations start from,
     /// before their own `init` facts.
     #[arg(long, value_name = "FILE")]
@@ -68,6 +72,7 @@ impl Explain {
             max_covers: self.max_covers,
             timeout: self.timeout,
             max_nodes: self.max_nodes,
+            max_interleave: self.max_interleave,
         };
         let explanation = match explain::explain(&d.domain, &d.causes, &obs, &options) {
             Ok(e) => e,

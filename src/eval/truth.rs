@@ -30,7 +30,7 @@ pub fn find(table: &Table, graph: &Graph, goal: &Intention, n: u32) -> Found {
 
 /// Whether some covering tree of the goal spans all `n` actions (top-level or not).
 pub fn covers(table: &Table, goal: &Intention, n: u32) -> bool {
-    table.over(goal.task, 0, n).iter().any(|&r| agrees(&table.node(r).intention, goal))
+    table.over(goal.task, 0, n).iter().any(|&r| table.node(r).is_contiguous() && agrees(&table.node(r).intention, goal))
 }
 
 /// Whether an inferred intention is the goal where it is known.
@@ -50,9 +50,9 @@ pub struct Missed {
     pub interleaved: bool,
 }
 
-/// The first node of the true tree, deepest first, that no covering tree can have: one whose
-/// actions are not contiguous, or that the table of singleton sub-covers does not hold (no
-/// cause for its children in the state before its first action). `None` when every node with
+/// The first node of the true tree, deepest first, that the table of singleton sub-covers does
+/// not hold over its actions (no cause for its children in the state before its first
+/// action; `interleaved` says whether those actions are one run). `None` when every node with
 /// actions is in the table; `Some` with no task when the tree's leaves are not the actions.
 pub fn missed(domain: &Domain, table: &Table, tree: &TrueTree, actions: &[(Symbol, Box<[Value]>)]) -> Option<Missed> {
     let mut used = vec![false; actions.len()];
@@ -92,7 +92,7 @@ fn leaves(
             mine.sort_unstable();
             let (Some(&start), Some(&last)) = (mine.first(), mine.last()) else { return Some(mine) };
             let interleaved = (last - start + 1) as usize != mine.len();
-            let present = !interleaved && in_table(domain, table, *name, args, start, last + 1);
+            let present = in_table(domain, table, *name, args, &mine);
             if !present {
                 *out = Some(Missed { task: print::ground(name, args), leaves: mine, interleaved });
                 return None;
@@ -102,9 +102,14 @@ fn leaves(
     })
 }
 
-/// Whether the table holds the task over `[start, end)`, up to arguments left unknown.
-fn in_table(domain: &Domain, table: &Table, name: Symbol, args: &[Value], start: u32, end: u32) -> bool {
+/// Whether the table holds the task over exactly these leaves (increasing, not empty), up to
+/// arguments left unknown.
+fn in_table(domain: &Domain, table: &Table, name: Symbol, args: &[Value], leaves: &[u32]) -> bool {
     let Some(task) = domain.task(name) else { return false };
     let goal = Intention { task, args: args.iter().cloned().map(Some).collect() };
-    table.over(task, start, end).iter().any(|&id| agrees(&table.node(id).intention, &goal))
+    let (start, end) = (leaves[0], leaves[leaves.len() - 1] + 1);
+    table.over(task, start, end).iter().any(|&id| {
+        let node = table.node(id);
+        agrees(&node.intention, &goal) && node.positions().eq(leaves.iter().copied())
+    })
 }

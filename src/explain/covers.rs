@@ -259,7 +259,8 @@ impl Solver<'_, '_> {
         while let Some(v) = stack.last_mut() {
             let mut descend = None;
             while let Some(root) = v.roots.next() {
-                if self.mid_level(&v.window, root) {
+                // Roots follow one another: one whose subtree interleaves is no root.
+                if !self.table.node(root).is_contiguous() || self.mid_level(&v.window, root) {
                     continue;
                 }
                 // The last `keep` of the window and the new root.

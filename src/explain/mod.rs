@@ -7,6 +7,7 @@
 pub mod count;
 pub mod covers;
 mod empty;
+mod interleave;
 pub mod observations;
 pub mod smile;
 pub mod table;
@@ -76,6 +77,9 @@ pub enum Status {
     TimedOut,
     /// More covers were selected than `max_covers`; the first ones are listed.
     CoverLimit,
+    /// `max_interleave` left out some combination of nodes that the ordering constraints
+    /// allow: covers whose trees interleave further may be missing, and counts are of the rest.
+    InterleaveBound,
 }
 
 /// Options of one explanation.
@@ -89,11 +93,20 @@ pub struct Options {
     pub timeout: Option<Duration>,
     /// Refuse tables with more nodes than this (instead of exhausting memory).
     pub max_nodes: usize,
+    /// In a partially ordered domain, at most this many other observations between a node's
+    /// first and last leaf (`Some(0)`: no covering tree interleaves); `None`: no bound.
+    pub max_interleave: Option<usize>,
 }
 
 impl Default for Options {
     fn default() -> Self {
-        Options { parsimony: Parsimony::MinCardinality, max_covers: 1000, timeout: None, max_nodes: 20_000_000 }
+        Options {
+            parsimony: Parsimony::MinCardinality,
+            max_covers: 1000,
+            timeout: None,
+            max_nodes: 20_000_000,
+            max_interleave: None,
+        }
     }
 }
 
@@ -119,6 +132,8 @@ pub struct Explanation {
     pub observations: usize,
     /// The criterion used.
     pub parsimony: Parsimony,
+    /// The bound on interleaving it ran with (`None`: none).
+    pub interleave_bound: Option<usize>,
     /// The g table (partial when phase 1 timed out).
     pub table: Table,
     /// The state graph of top-level covers (absent when phase 1 or 2 timed out).
@@ -171,6 +186,7 @@ pub fn explain(
         status: Status::Complete,
         observations: obs.len(),
         parsimony: options.parsimony,
+        interleave_bound: options.max_interleave,
         table: Table::default(),
         graph: None,
         counts: Counts::default(),
@@ -187,7 +203,12 @@ pub fn explain(
             table::Interrupted::Eval(err) => Err(err.into()),
         }
     };
-    let (table, why) = table::build(&cx, table::Budget { deadline, max_nodes: options.max_nodes });
+    let budget = table::Budget { deadline, max_nodes: options.max_nodes };
+    // A totally ordered domain has no interleaved covering tree: its table is built by spans.
+    let (table, why) = match &causes.interleaving {
+        Some(po) => interleave::build(&cx, po, budget, options.max_interleave),
+        None => table::build(&cx, budget),
+    };
     explanation.table = table;
     // Checked between the phases too: a small input never reaches a phase's own checks.
     let why = why.or_else(|| deadline.passed().then_some(table::Interrupted::TimedOut));
@@ -236,7 +257,9 @@ pub fn explain(
     };
     explanation.covers = selected;
     explanation.counts.selected = count;
-    if truncated {
+    if explanation.table.interleave_cut {
+        explanation.status = Status::InterleaveBound;
+    } else if truncated {
         explanation.status = Status::CoverLimit;
     }
     explanation.elapsed = started.elapsed();

@@ -31,6 +31,9 @@ pub struct Node {
     pub start: u32,
     /// One past the last covered observation.
     pub end: u32,
+    /// Which observations of `[start, end)` it covers, one bit each from `start`, when not all
+    /// of them (its subtree interleaves with another); `None` for a contiguous node.
+    pub leaves: Option<Box<[u64]>>,
     /// The ways it causes its span; empty for an observation itself. The first one only uses
     /// nodes created before this one, so following first derivations always terminates.
     /// Most nodes have exactly one, kept inline.
@@ -79,6 +82,30 @@ pub struct Stats {
     pub size_max: i64,
 }
 
+impl Node {
+    /// Whether it covers every observation of `[start, end)`.
+    pub fn is_contiguous(&self) -> bool {
+        self.leaves.is_none()
+    }
+
+    /// Whether it covers observation `pos`.
+    pub fn covers(&self, pos: u32) -> bool {
+        match &self.leaves {
+            _ if pos < self.start || pos >= self.end => false,
+            None => true,
+            Some(bits) => {
+                let i = (pos - self.start) as usize;
+                bits[i / 64] >> (i % 64) & 1 == 1
+            }
+        }
+    }
+
+    /// The observations it covers, in increasing order.
+    pub fn positions(&self) -> impl Iterator<Item = u32> + '_ {
+        (self.start..self.end).filter(|&p| self.covers(p))
+    }
+}
+
 impl Stats {
     const LEAF: Stats = Stats { depth_min: 0, depth_max: 0, size_min: 1, size_max: 1 };
 }
@@ -90,24 +117,42 @@ pub struct Table {
     pub nodes: Vec<Node>,
     /// Nodes by start position, in creation order. Spans are completed by descending start,
     /// so the nodes starting at one position are a run of consecutive ids.
-    by_start: Vec<Range<NodeId>>,
+    pub(super) by_start: Vec<Range<NodeId>>,
     /// Nodes by task and span. Hashing these alone is cheap (arguments may be matrices) and
     /// needs no copy of the intention; nodes of one task over one span are few.
     index: FxHashMap<(TaskId, u32, u32), SmallVec<[NodeId; 1]>>,
     /// Every child sequence that has a cause. Phase 1 examines every contiguous sequence of
     /// nodes whose names some method's subtasks spell, so a window of roots has a cause
     /// exactly when it is in here.
-    caused: FxHashSet<Children>,
+    pub(super) caused: FxHashSet<Children>,
+    /// Whether `--max-interleave` left out some combination of nodes the domain allows.
+    pub interleave_cut: bool,
 }
 
 impl Table {
-    /// The node of an intention over a span, if any.
-    pub fn find(&self, intention: &Intention, start: u32, end: u32) -> Option<NodeId> {
-        let ids = self.index.get(&(intention.task, start, end))?;
-        ids.iter().copied().find(|&id| self.nodes[id as usize].intention == *intention)
+    /// An empty table for `n` observations, with room for a few nodes per observation (what
+    /// the bundled domains' tables hold) instead of growing from nothing.
+    pub(super) fn with_room(n: usize) -> Table {
+        let room = 4 * n;
+        Table {
+            nodes: Vec::with_capacity(room),
+            by_start: vec![0..0; n + 1],
+            index: FxHashMap::with_capacity_and_hasher(room, Default::default()),
+            caused: FxHashSet::with_capacity_and_hasher(room, Default::default()),
+            interleave_cut: false,
+        }
     }
 
-    /// The nodes of a task over a span.
+    /// The contiguous node of an intention over a span, if any.
+    pub fn find(&self, intention: &Intention, start: u32, end: u32) -> Option<NodeId> {
+        let ids = self.index.get(&(intention.task, start, end))?;
+        ids.iter().copied().find(|&id| {
+            let node = &self.nodes[id as usize];
+            node.leaves.is_none() && node.intention == *intention
+        })
+    }
+
+    /// The nodes of a task from `start` to `end`, contiguous or not.
     pub fn over(&self, task: TaskId, start: u32, end: u32) -> &[NodeId] {
         self.index.get(&(task, start, end)).map_or(&[], |ids| ids.as_slice())
     }
@@ -163,13 +208,7 @@ pub fn build(cx: &Cx<'_>, budget: Budget) -> (Table, Option<Interrupted>) {
     let n = cx.obs.len();
     // Tables of the bundled domains hold a few nodes per observation: start with room for
     // that instead of growing from nothing.
-    let room = 4 * n;
-    let table = Table {
-        nodes: Vec::with_capacity(room),
-        by_start: vec![0..0; n + 1],
-        index: FxHashMap::with_capacity_and_hasher(room, Default::default()),
-        caused: FxHashSet::with_capacity_and_hasher(room, Default::default()),
-    };
+    let table = Table::with_room(n);
     let mut builder = Builder {
         cx,
         table,
@@ -221,7 +260,7 @@ impl Builder<'_, '_> {
                 if k == j + 1 {
                     let w = &cx.obs.actions[j];
                     let intention = Intention { task: w.task, args: w.args.iter().cloned().map(Some).collect() };
-                    let id = insert(&mut self.table, intention, j as u32, k as u32, None);
+                    let id = insert(&mut self.table, intention, j as u32, k as u32, None, None);
                     self.current.push(id);
                 }
                 // Combinations of two or more children, all from complete shorter spans.
@@ -285,7 +324,8 @@ impl Builder<'_, '_> {
     fn derive(&mut self, entry: u32, children: &[NodeId]) -> Result<(), Interrupted> {
         let (cx, j, k) = (self.cx, self.j, self.k);
         self.found.clear();
-        parents(cx, &self.table, &mut self.env, entry, children, j, k, &mut self.found).map_err(Interrupted::Eval)?;
+        let place = Place { j, k, reductions: &[j] };
+        parents(cx, &self.table, &mut self.env, entry, children, place, &mut self.found).map_err(Interrupted::Eval)?;
         let parent = cx.causes.entries[entry as usize].parent;
         let table = &mut self.table;
         if !self.found.is_empty() && !table.caused.contains(children) {
@@ -295,7 +335,7 @@ impl Builder<'_, '_> {
             let intention = Intention { task: parent, args: found.args };
             let before = table.nodes.len();
             let derivation = Derivation { entry, children: Children::from_slice(children), empty: found.empty };
-            let id = insert(table, intention, j as u32, k as u32, Some(derivation));
+            let id = insert(table, intention, j as u32, k as u32, None, Some(derivation));
             if table.nodes.len() > before {
                 self.current.push(id);
                 if table.nodes.len() > self.budget.max_nodes {
@@ -307,15 +347,26 @@ impl Builder<'_, '_> {
     }
 }
 
-fn insert(table: &mut Table, intention: Intention, start: u32, end: u32, derivation: Option<Derivation>) -> NodeId {
+/// The node of an intention over these leaves (`None`: all of `[start, end)`), added if new,
+/// with the derivation added to it if new.
+pub(super) fn insert(
+    table: &mut Table,
+    intention: Intention,
+    start: u32,
+    end: u32,
+    leaves: Option<Box<[u64]>>,
+    derivation: Option<Derivation>,
+) -> NodeId {
     // One lookup: the node's slot in the index, then a comparison with the few nodes there.
     let ids = table.index.entry((intention.task, start, end)).or_default();
-    let id = match ids.iter().copied().find(|&id| table.nodes[id as usize].intention == intention) {
+    let same = |n: &Node| n.intention == intention && n.leaves == leaves;
+    let id = match ids.iter().copied().find(|&id| same(&table.nodes[id as usize])) {
         Some(id) => id,
         None => {
             let id = table.nodes.len() as NodeId;
             ids.push(id);
-            table.nodes.push(Node { intention, start, end, derivations: SmallVec::new(), stats: Stats::LEAF });
+            let node = Node { intention, start, end, leaves, derivations: SmallVec::new(), stats: Stats::LEAF };
+            table.nodes.push(node);
             // Only the span being completed gains nodes: its start's run grows at the end.
             debug_assert_eq!(table.by_start[start as usize].end, id);
             table.by_start[start as usize].end = id + 1;
@@ -331,23 +382,51 @@ fn insert(table: &mut Table, intention: Intention, start: u32, end: u32, derivat
     id
 }
 
-/// Every parent intention that the CAUSES entry yields for these children over `[j, k)`.
-#[allow(clippy::too_many_arguments)]
-fn parents(
+/// Where a parent found for some children stands.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Place<'a> {
+    /// Its first leaf.
+    pub j: usize,
+    /// One past its last leaf.
+    pub k: usize,
+    /// The states it may have been reduced in: `[j]`, unless actions of other tasks may come
+    /// between its reduction and its first leaf (they interleave).
+    pub reductions: &'a [usize],
+}
+
+/// Every parent intention that the CAUSES entry yields for these children, reduced in one of
+/// the place's states.
+pub(super) fn parents(
     cx: &Cx<'_>,
     table: &Table,
     env: &mut Env,
     entry: u32,
     children: &[NodeId],
-    j: usize,
-    k: usize,
+    place: Place<'_>,
+    out: &mut Vec<Parent>,
+) -> Result<(), EvalError> {
+    place.reductions.iter().try_for_each(|&at| parents_at(cx, table, env, entry, children, place, at, out))
+}
+
+/// The parents reduced in the state before observation `at`: its precondition (and the
+/// failure of earlier branches) holds there, and each empty subtask can be empty in some state
+/// from there to its place (exactly at its place when the parent cannot interleave).
+#[allow(clippy::too_many_arguments)]
+fn parents_at(
+    cx: &Cx<'_>,
+    table: &Table,
+    env: &mut Env,
+    entry: u32,
+    children: &[NodeId],
+    place: Place<'_>,
+    at: usize,
     out: &mut Vec<Parent>,
 ) -> Result<(), EvalError> {
     let e = &cx.causes.entries[entry as usize];
     let method = &cx.domain.methods[e.method.index()];
     let branch = &method.branches[e.branch];
-    // A parent's state is the state before its first child.
-    let eval = Evaluator::new(cx.domain, &cx.obs.states[j]);
+    let (j, k) = (place.j, place.k);
+    let eval = Evaluator::new(cx.domain, &cx.obs.states[at]);
     let mark = env.mark();
     let base = env.push_frame(method.vars.len());
     let mut deferred: Vec<(&Term, &Value)> = Vec::new();
@@ -375,40 +454,45 @@ fn parents(
         } else {
             children.iter().map(|&c| table.node(c).start as usize).collect()
         };
-        let flow = eval.satisfy(env, &branch.pre, base, &mut |env| {
-            for (t, v) in &deferred {
-                match eval.value(env, t, base) {
-                    Ok(x) if x == **v => {}
-                    Ok(_) => return ControlFlow::Continue(()),
-                    Err(err) => return Stop::fail(err),
-                }
-            }
-            elided(cx, env, e, &child_starts, k, base, 0, &mut |env| {
-                let mut args = IntentionArgs::with_capacity(method.head.len());
-                for t in method.head.iter() {
-                    match eval.try_value(env, t, base) {
-                        Ok(v) => args.push(v),
+        let empty_from = if place.reductions.len() > 1 || at < j { at } else { usize::MAX };
+        let (early, late) = elided_order(&eval, env, method, e, base);
+        let slots = Slots { child_starts: &child_starts, k, from: empty_from };
+        let flow = elided(cx, env, e, &slots, &early, base, 0, &mut |env| {
+            eval.satisfy(env, &branch.pre, base, &mut |env| {
+                for (t, v) in &deferred {
+                    match eval.value(env, t, base) {
+                        Ok(x) if x == **v => {}
+                        Ok(_) => return ControlFlow::Continue(()),
                         Err(err) => return Stop::fail(err),
                     }
                 }
-                let mut empty = Vec::with_capacity(e.elided.len());
-                for (_, template) in e.elided.iter() {
-                    match template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>() {
-                        Ok(a) => empty.push(a),
-                        Err(err) => return Stop::fail(err),
-                    }
-                }
-                match earlier_branch_holds(&eval, env, e, &args) {
-                    Ok(true) => {}
-                    Ok(false) => {
-                        let parent = Parent { args, empty: empty.into() };
-                        if !out.contains(&parent) {
-                            out.push(parent);
+                elided(cx, env, e, &slots, &late, base, 0, &mut |env| {
+                    let mut args = IntentionArgs::with_capacity(method.head.len());
+                    for t in method.head.iter() {
+                        match eval.try_value(env, t, base) {
+                            Ok(v) => args.push(v),
+                            Err(err) => return Stop::fail(err),
                         }
                     }
-                    Err(err) => return Stop::fail(err),
-                }
-                ControlFlow::Continue(())
+                    let mut empty = Vec::with_capacity(e.elided.len());
+                    for (_, template) in e.elided.iter() {
+                        match template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>() {
+                            Ok(a) => empty.push(a),
+                            Err(err) => return Stop::fail(err),
+                        }
+                    }
+                    match earlier_branch_holds(&eval, env, e, &args) {
+                        Ok(true) => {}
+                        Ok(false) => {
+                            let parent = Parent { args, empty: empty.into() };
+                            if !out.contains(&parent) {
+                                out.push(parent);
+                            }
+                        }
+                        Err(err) => return Stop::fail(err),
+                    }
+                    ControlFlow::Continue(())
+                })
             })
         });
         if let ControlFlow::Break(Stop::Error(err)) = flow {
@@ -465,31 +549,70 @@ fn earlier_branch_holds(
     result
 }
 
-/// Checks, one after another, that each elided child can decompose to nothing in the state
-/// where it would stand (before the next kept child, or after the span).
+/// Where the elided children of a derivation stand: before the next kept child, or after the
+/// last leaf; with interleaving, in any state from `from` on up to that place.
+struct Slots<'a> {
+    child_starts: &'a [usize],
+    k: usize,
+    from: usize,
+}
+
+/// Which elided children are checked before the precondition, and which after. Top down, a
+/// task's parameters are known before its precondition is; bottom up, a parameter that only
+/// an elided child passes on (`(get-to ?veh ?place)` left empty) is not, and a negated literal
+/// on it would fail for the wrong reason. So a child whose arguments are all known from the
+/// kept children, or head parameters not yet known, and that fixes at least one of the
+/// latter, comes first; the others need the precondition's bindings and come after it.
+fn elided_order(
+    eval: &Evaluator<'_>,
+    env: &Env,
+    method: &crate::ir::Method,
+    e: &CauseEntry,
+    base: usize,
+) -> (SmallVec<[usize; 2]>, SmallVec<[usize; 2]>) {
+    let in_head = |v: &crate::ir::VarId| method.head.iter().any(|h| matches!(h, Term::Var(x) if x == v));
+    let known = |t: &Term| eval.try_value(env, t, base).is_ok_and(|v| v.is_some());
+    (0..e.elided.len()).partition(|&i| {
+        let args = &e.elided[i].1.args;
+        let fixes = args.iter().any(|t| matches!(t, Term::Var(v) if in_head(v)) && !known(t));
+        fixes && args.iter().all(|t| known(t) || matches!(t, Term::Var(v) if in_head(v)))
+    })
+}
+
+/// Checks, one after another, that the elided children `which` can decompose to nothing in a
+/// state where they may stand.
 #[allow(clippy::too_many_arguments)]
 fn elided(
     cx: &Cx<'_>,
     env: &mut Env,
     e: &CauseEntry,
-    child_starts: &[usize],
-    k: usize,
+    slots: &Slots<'_>,
+    which: &[usize],
     base: usize,
     i: usize,
     done: &mut dyn FnMut(&mut Env) -> Flow,
 ) -> Flow {
-    let Some((at, template)) = e.elided.get(i) else { return done(env) };
-    let position = child_starts.get(*at).copied().unwrap_or(k);
-    let state = &cx.obs.states[position];
-    super::empty::empty(cx.domain, &cx.causes.nullable, state, env, template, base, 0, &mut |env| {
-        elided(cx, env, e, child_starts, k, base, i + 1, done)
-    })
+    let Some(&index) = which.get(i) else { return done(env) };
+    let (at, template) = &e.elided[index];
+    let place = slots.child_starts.get(*at).copied().unwrap_or(slots.k);
+    let positions = [slots.from, place];
+    let earliest = usize::from(slots.from >= place);
+    for &position in &positions[earliest..] {
+        let state = &cx.obs.states[position];
+        let flow = super::empty::empty(cx.domain, &cx.causes.nullable, state, env, template, base, 0, &mut |env| {
+            elided(cx, env, e, slots, which, base, i + 1, done)
+        });
+        if flow.is_break() {
+            return flow;
+        }
+    }
+    ControlFlow::Continue(())
 }
 
 /// Statistics in creation order. Only derivations through older nodes count: they cannot
 /// form a cycle (a unary cause chain can lead back to a node), and every node's first
 /// derivation is one of them, so one pass gives final values.
-fn compute_stats(table: &mut Table) {
+pub(super) fn compute_stats(table: &mut Table) {
     for i in 0..table.nodes.len() {
         let mut best: Option<Stats> = None;
         for d in &table.nodes[i].derivations {

@@ -45,7 +45,7 @@ fn subtree_at(
         let at = d.children.get(i).map_or(n.end, |&c| table.node(c).start);
         while elided.next_if(|(before, _)| *before == i).is_some() {
             let child = empties.next().expect("one intention per elided child");
-            children.push(empty_tree(domain, &causes.nullable, &obs.states[at as usize], child, at));
+            children.push(empty_tree(domain, &causes.nullable, &obs.states, child, at));
         }
         if let Some(&c) = d.children.get(i) {
             children.push(subtree(domain, causes, obs, table, c, kept.next().expect("one intention per child")));
@@ -96,10 +96,13 @@ fn refine<'a>(
     out
 }
 
-/// The empty decomposition of a nullable task in a state: the first method whose first
-/// applicable branch (if-then-else) has only empty children.
-fn empty_tree(domain: &Domain, nullable: &[bool], state: &State, task: Intention, at: u32) -> Tree {
-    let found = find_empty(&Empty { domain, nullable, state, at }, &task, 0, &mut Vec::new());
+/// The empty decomposition of a nullable task standing before observation `at`: the first
+/// method whose first applicable branch (if-then-else) has only empty children, in the state
+/// there or, for a subtask of an interleaved parent reduced earlier, the latest state before.
+fn empty_tree(domain: &Domain, nullable: &[bool], states: &[State], task: Intention, at: u32) -> Tree {
+    let found = (0..=at as usize)
+        .rev()
+        .find_map(|p| find_empty(&Empty { domain, nullable, state: &states[p], at }, &task, 0, &mut Vec::new()));
     let (branch, children) = found.unwrap_or_else(|| ("(empty)".to_string(), Vec::new()));
     Tree::Task { task, branch, start: at, end: at, children }
 }

@@ -15,7 +15,7 @@ use std::sync::Arc;
 
 use rustc_hash::FxHashMap;
 
-pub use network::{Cycle, Network, Shape};
+pub use network::{Cycle, Network, Precedence, Shape};
 pub use symbol::Symbol;
 pub use value::{JsonValueError, Value};
 

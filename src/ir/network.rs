@@ -177,7 +177,7 @@ impl Network {
     /// Every total order of the tasks that respects the constraints, up to `limit` orders, in
     /// lexicographic order of positions (the first is the declaration order when it is
     /// allowed). Returns the orders and whether the limit cut any off.
-    pub fn linearizations(&self, limit: usize) -> (Vec<Vec<&TaskTemplate>>, bool) {
+    pub fn linearizations(&self, limit: usize) -> (Vec<Vec<usize>>, bool) {
         let mut preds = self.predecessor_counts();
         let mut orders = Vec::new();
         let mut current = Vec::with_capacity(self.tasks.len());
@@ -186,11 +186,11 @@ impl Network {
         (orders, cut)
     }
 
-    fn extend<'a>(
-        &'a self,
+    fn extend(
+        &self,
         preds: &mut [u32],
         current: &mut Vec<usize>,
-        orders: &mut Vec<Vec<&'a TaskTemplate>>,
+        orders: &mut Vec<Vec<usize>>,
         limit: usize,
         cut: &mut bool,
     ) {
@@ -198,7 +198,7 @@ impl Network {
             if orders.len() == limit {
                 *cut = true;
             } else {
-                orders.push(current.iter().map(|&i| &self.tasks[i]).collect());
+                orders.push(current.clone());
             }
             return;
         }
@@ -219,6 +219,18 @@ impl Network {
 
     /// The series-parallel shape of the network, if it has one (every SHOP2 network does).
     pub fn shape(&self) -> Option<Shape> {
+        let all: Vec<usize> = (0..self.tasks.len()).collect();
+        shape_of(&all, &self.after()?)
+    }
+
+    /// The order itself, transitively closed: whether task `a` must come before task `b`.
+    pub fn precedence(&self) -> Precedence {
+        Precedence(self.after().unwrap_or_default())
+    }
+
+    /// Per task, the tasks that must come after it (transitively); `None` on a cycle, which a
+    /// constructed network never has.
+    fn after(&self) -> Option<Vec<Bits>> {
         let n = self.tasks.len();
         let words = n.div_ceil(64);
         let mut after: Vec<Bits> = vec![vec![0; words]; n];
@@ -231,8 +243,23 @@ impl Network {
                 b.iter_mut().zip(a).for_each(|(x, y)| *x |= y);
             }
         }
-        let all: Vec<usize> = (0..n).collect();
-        shape_of(&all, &after)
+        Some(after)
+    }
+}
+
+/// A network's order, transitively closed.
+#[derive(Clone, Debug)]
+pub struct Precedence(Vec<Bits>);
+
+impl Precedence {
+    /// Whether task `a` must come before task `b`.
+    pub fn before(&self, a: usize, b: usize) -> bool {
+        bit(&self.0[a], b)
+    }
+
+    /// Whether neither task must come before the other.
+    pub fn unordered(&self, a: usize, b: usize) -> bool {
+        a != b && !self.before(a, b) && !self.before(b, a)
     }
 }
 
@@ -340,8 +367,8 @@ mod tests {
         (0..n).map(|i| TaskTemplate { task: TaskId(i as u32), args: Box::new([]), span: Default::default() }).collect()
     }
 
-    fn ids(orders: &[Vec<&TaskTemplate>]) -> Vec<Vec<u32>> {
-        orders.iter().map(|o| o.iter().map(|t| t.task.0).collect()).collect()
+    fn ids(orders: &[Vec<usize>]) -> Vec<Vec<u32>> {
+        orders.iter().map(|o| o.iter().map(|&t| t as u32).collect()).collect()
     }
 
     #[test]

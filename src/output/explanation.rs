@@ -25,6 +25,7 @@ fn status_text(s: Status) -> &'static str {
         Status::Complete => "complete",
         Status::TimedOut => "timed out",
         Status::CoverLimit => "cover limit reached",
+        Status::InterleaveBound => "interleaving cut at the bound",
     }
 }
 
@@ -69,6 +70,7 @@ impl View<'_> {
             status: e.status,
             observations: e.observations,
             parsimony: e.parsimony,
+            interleave_bound: e.interleave_bound,
             counts: CountsJson {
                 top_level: e.counts.top_level.clone(),
                 min_cardinality: e.counts.min_cardinality.clone(),
@@ -124,6 +126,7 @@ pub struct ExplanationJson {
     status: Status,
     observations: usize,
     parsimony: crate::explain::Parsimony,
+    interleave_bound: Option<usize>,
     counts: CountsJson,
     covers: Vec<CoverJson>,
 }

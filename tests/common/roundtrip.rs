@@ -11,11 +11,24 @@ use htnc::planner::{self, Options};
 /// task is recovered with exactly the planner's tree. Returns false when there is no plan to
 /// check.
 pub fn round_trip(d: &CompiledDomain, init: &State, tasks: &Network, seed: Option<u64>) -> bool {
-    let options = Options { random: seed, ordering: Some(planner::Ordering::Contiguous), ..Options::default() };
+    round_trip_with(d, init, tasks, seed, planner::Ordering::Contiguous).is_some()
+}
+
+/// The round trip with the planner's subtrees ordered as `ordering` says (interleaved ones are
+/// explained by interleaved covering trees). Returns whether the plan's trees interleave, or
+/// `None` when there is no plan to check.
+pub fn round_trip_with(
+    d: &CompiledDomain,
+    init: &State,
+    tasks: &Network,
+    seed: Option<u64>,
+    ordering: planner::Ordering,
+) -> Option<bool> {
+    let options = Options { random: seed, ordering: Some(ordering), ..Options::default() };
     let outcome = planner::plan(&d.domain, init.clone(), tasks, &options).expect("plan");
-    let Some(plan) = outcome.plans.first() else { return false };
+    let plan = outcome.plans.first()?;
     if plan.actions.is_empty() {
-        return false;
+        return None;
     }
     let obs = htnc::explain::observations::replay(
         &d.domain,
@@ -24,7 +37,7 @@ pub fn round_trip(d: &CompiledDomain, init: &State, tasks: &Network, seed: Optio
     )
     .expect("the plan replays");
     recovered(d, &obs, &plan.trees);
-    true
+    Some(plan.trees.iter().any(Tree::is_interleaved))
 }
 
 /// Checks that EXPLAIN recovers planned trees from the observations of their actions.
@@ -35,7 +48,7 @@ pub fn recovered(d: &CompiledDomain, obs: &Observations, trees: &[Tree]) {
         if start == end {
             continue;
         }
-        let node = find(&e.table, task, *start, *end)
+        let node = find(&e.table, task, &tree.leaves())
             .unwrap_or_else(|| panic!("planned task {task:?} [{start},{end}) is not a singleton cover"));
         assert!(derivable(d, &e.table, tree), "the planner's tree of {task:?} is not a covering tree EXPLAIN found");
         if trees.len() == 1 {
@@ -78,8 +91,8 @@ fn reaches(table: &Table, from: NodeId, to: NodeId) -> bool {
 pub fn derivable(d: &CompiledDomain, table: &Table, tree: &Tree) -> bool {
     match tree {
         Tree::Action { task, at } => table.find(task, *at, at + 1).is_some(),
-        Tree::Task { task, branch, start, end, children } => {
-            let Some(node) = find(table, task, *start, *end) else { return false };
+        Tree::Task { task, branch, children, .. } => {
+            let Some(node) = find(table, task, &tree.leaves()) else { return false };
             let kept: Vec<&Tree> = children.iter().filter(|c| !is_empty(c)).collect();
             let empty: Vec<&Tree> = children.iter().filter(|c| is_empty(c)).collect();
             table.node(node).derivations.iter().any(|der| {
@@ -88,23 +101,40 @@ pub fn derivable(d: &CompiledDomain, table: &Table, tree: &Tree) -> bool {
                     && der.children.len() == kept.len()
                     && der.children.iter().zip(&kept).all(|(&c, k)| same(table, c, k) && derivable(d, table, k))
                     && der.empty.len() == empty.len()
-                    && der.empty.iter().zip(entry.elided.iter()).zip(&empty).all(|((args, (_, template)), t)| match t {
-                        Tree::Task { task, .. } => {
-                            agrees(&Intention { task: template.task, args: args.iter().cloned().collect() }, task)
-                        }
-                        Tree::Action { .. } => false,
-                    })
+                    && same_empties(&der.empty, entry, &empty)
             })
         }
     }
 }
 
-/// The node over this span whose intention agrees with `task` (an argument EXPLAIN left
-/// unknown agrees with any value).
-fn find(table: &Table, task: &Intention, start: u32, end: u32) -> Option<NodeId> {
+/// Whether the empty children of a derivation are those of the tree, in some order (the
+/// planner orders an interleaved node's empty children by when it reduced them, EXPLAIN by
+/// the branch order it matched).
+fn same_empties(args: &[Box<[Option<htnc::ir::Value>]>], entry: &htnc::causes::CauseEntry, empty: &[&Tree]) -> bool {
+    let mut unused: Vec<Intention> = args
+        .iter()
+        .zip(entry.elided.iter())
+        .map(|(a, (_, template))| Intention { task: template.task, args: a.iter().cloned().collect() })
+        .collect();
+    empty.iter().all(|t| {
+        let Tree::Task { task, .. } = t else { return false };
+        match unused.iter().position(|found| agrees(found, task)) {
+            Some(i) => {
+                unused.swap_remove(i);
+                true
+            }
+            None => false,
+        }
+    })
+}
+
+/// The node over exactly these leaves whose intention agrees with `task` (an argument EXPLAIN
+/// left unknown agrees with any value).
+fn find(table: &Table, task: &Intention, leaves: &[u32]) -> Option<NodeId> {
+    let start = *leaves.first()?;
     table.starting_at(start as usize).find(|&n| {
         let node = table.node(n);
-        node.end == end && agrees(&node.intention, task)
+        agrees(&node.intention, task) && node.positions().eq(leaves.iter().copied())
     })
 }
 
@@ -120,6 +150,6 @@ fn same(table: &Table, node: NodeId, t: &Tree) -> bool {
     let n = table.node(node);
     match t {
         Tree::Action { task, at } => agrees(&n.intention, task) && n.start == *at && n.end == at + 1,
-        Tree::Task { task, start, end, .. } => agrees(&n.intention, task) && n.start == *start && n.end == *end,
+        Tree::Task { task, .. } => agrees(&n.intention, task) && n.positions().eq(t.leaves()),
     }
 }

@@ -78,7 +78,8 @@ fn applies(
                 let (orders, _) = branch.subtasks.linearizations(10_000);
                 ok = orders.iter().any(|order| {
                     order.len() == children.len()
-                        && order.iter().zip(children).all(|(t, c)| {
+                        && order.iter().zip(children).all(|(&t, c)| {
+                            let t = &branch.subtasks.tasks()[t];
                             let ci = intention(c);
                             t.task == ci.task
                                 && t.args
