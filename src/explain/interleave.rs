@@ -13,7 +13,8 @@
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 
-use super::table::{self, Budget, Cx, Derivation, Interrupted, NodeId, Parent, Place, Table};
+use super::derive::{self, Place};
+use super::table::{self, Budget, Cx, Derivation, Interrupted, NodeId, Parent, Table};
 use crate::causes::Interleaving;
 use crate::ir::TaskId;
 use crate::logic::Env;
@@ -201,7 +202,7 @@ impl Builder<'_, '_> {
         self.found.clear();
         let reductions = self.reductions(entry, j);
         let place = Place { j, k, reductions: &reductions };
-        table::parents(cx, &self.table, &mut self.env, entry, children, place, &mut self.found)
+        derive::parents(cx, &self.table, &mut self.env, entry, children, place, &mut self.found)
             .map_err(Interrupted::Eval)?;
         if self.found.is_empty() {
             return Ok(());

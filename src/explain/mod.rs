@@ -6,6 +6,7 @@
 
 pub mod count;
 pub mod covers;
+mod derive;
 mod empty;
 mod interleave;
 pub mod observations;

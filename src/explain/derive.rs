@@ -1,0 +1,240 @@
+//! Deriving parents: the intentions a CAUSES entry yields for a sequence of child nodes, with
+//! the precondition evaluated where the parent was reduced and the elided children checked
+//! empty where they stand.
+
+use std::ops::ControlFlow;
+
+use smallvec::SmallVec;
+
+use super::table::{Args, Cx, NodeId, Parent, Table};
+use crate::causes::CauseEntry;
+use crate::ir::{Term, Value};
+use crate::logic::{Env, EvalError, Evaluator, Flow, Stop};
+use crate::tree::IntentionArgs;
+
+/// Where a parent found for some children stands.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct Place<'a> {
+    /// Its first leaf.
+    pub j: usize,
+    /// One past its last leaf.
+    pub k: usize,
+    /// The states it may have been reduced in: `[j]`, unless actions of other tasks may come
+    /// between its reduction and its first leaf (they interleave).
+    pub reductions: &'a [usize],
+}
+
+/// Every parent intention that the CAUSES entry yields for these children, reduced in one of
+/// the place's states.
+pub(super) fn parents(
+    cx: &Cx<'_>,
+    table: &Table,
+    env: &mut Env,
+    entry: u32,
+    children: &[NodeId],
+    place: Place<'_>,
+    out: &mut Vec<Parent>,
+) -> Result<(), EvalError> {
+    place.reductions.iter().try_for_each(|&at| parents_at(cx, table, env, entry, children, place, at, out))
+}
+
+/// The parents reduced in the state before observation `at`: its precondition (and the
+/// failure of earlier branches) holds there, and each empty subtask can be empty in some state
+/// from there to its place (exactly at its place when the parent cannot interleave).
+#[allow(clippy::too_many_arguments)]
+fn parents_at(
+    cx: &Cx<'_>,
+    table: &Table,
+    env: &mut Env,
+    entry: u32,
+    children: &[NodeId],
+    place: Place<'_>,
+    at: usize,
+    out: &mut Vec<Parent>,
+) -> Result<(), EvalError> {
+    let e = &cx.causes.entries[entry as usize];
+    let method = &cx.domain.methods[e.method.index()];
+    let branch = &method.branches[e.branch];
+    let (j, k) = (place.j, place.k);
+    let eval = Evaluator::new(cx.domain, &cx.obs.states[at]);
+    let mark = env.mark();
+    let base = env.push_frame(method.vars.len());
+    let mut deferred: Vec<(&Term, &Value)> = Vec::new();
+    let mut ok = true;
+    'unify: for (template, &child) in e.children.iter().zip(children) {
+        for (t, a) in template.args.iter().zip(table.node(child).intention.args.iter()) {
+            match (t, a) {
+                // An unknown argument constrains nothing.
+                (_, None) => {}
+                (Term::Call(_), Some(v)) => deferred.push((t, v)),
+                (t, Some(v)) => {
+                    if !eval.unify_in_fresh_frame(env, t, base, v)? {
+                        ok = false;
+                        break 'unify;
+                    }
+                }
+            }
+        }
+    }
+    let mut result = Ok(());
+    if ok {
+        // Only an elided child needs to know where the kept ones start.
+        let child_starts: Vec<usize> = if e.elided.is_empty() {
+            Vec::new()
+        } else {
+            children.iter().map(|&c| table.node(c).start as usize).collect()
+        };
+        let empty_from = if place.reductions.len() > 1 || at < j { at } else { usize::MAX };
+        let (early, late) = elided_order(&eval, env, method, e, base);
+        let slots = Slots { child_starts: &child_starts, k, from: empty_from };
+        let flow = elided(cx, env, e, &slots, &early, base, 0, &mut |env| {
+            eval.satisfy(env, &branch.pre, base, &mut |env| {
+                for (t, v) in &deferred {
+                    match eval.value(env, t, base) {
+                        Ok(x) if x == **v => {}
+                        Ok(_) => return ControlFlow::Continue(()),
+                        Err(err) => return Stop::fail(err),
+                    }
+                }
+                elided(cx, env, e, &slots, &late, base, 0, &mut |env| {
+                    let mut args = IntentionArgs::with_capacity(method.head.len());
+                    for t in method.head.iter() {
+                        match eval.try_value(env, t, base) {
+                            Ok(v) => args.push(v),
+                            Err(err) => return Stop::fail(err),
+                        }
+                    }
+                    let mut empty = Vec::with_capacity(e.elided.len());
+                    for (_, template) in e.elided.iter() {
+                        match template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>() {
+                            Ok(a) => empty.push(a),
+                            Err(err) => return Stop::fail(err),
+                        }
+                    }
+                    match earlier_branch_holds(&eval, env, e, &args) {
+                        Ok(true) => {}
+                        Ok(false) => {
+                            let parent = Parent { args, empty: empty.into() };
+                            if !out.contains(&parent) {
+                                out.push(parent);
+                            }
+                        }
+                        Err(err) => return Stop::fail(err),
+                    }
+                    ControlFlow::Continue(())
+                })
+            })
+        });
+        if let ControlFlow::Break(Stop::Error(err)) = flow {
+            result = Err(*err);
+        }
+    }
+    env.undo(mark);
+    env.pop_frame(base);
+    result
+}
+
+/// SHOP's if-then-else: the branch applies only if no earlier branch's precondition holds
+/// for the same (ground) task.
+fn earlier_branch_holds(
+    eval: &Evaluator<'_>,
+    env: &mut Env,
+    e: &CauseEntry,
+    args: &[Option<Value>],
+) -> Result<bool, EvalError> {
+    if e.branch == 0 {
+        return Ok(false);
+    }
+    let method = &eval.domain.methods[e.method.index()];
+    let mark = env.mark();
+    let base = env.push_frame(method.vars.len());
+    let mut result = Ok(false);
+    let mut head_ok = true;
+    for (t, a) in method.head.iter().zip(args) {
+        if let Some(v) = a {
+            match eval.unify_in_fresh_frame(env, t, base, v) {
+                Ok(true) => {}
+                Ok(false) => head_ok = false,
+                Err(err) => result = Err(err),
+            }
+        }
+    }
+    if head_ok && result.is_ok() {
+        for earlier in &method.branches[..e.branch] {
+            match eval.holds(env, &earlier.pre, base) {
+                Ok(true) => {
+                    result = Ok(true);
+                    break;
+                }
+                Ok(false) => {}
+                Err(err) => {
+                    result = Err(err);
+                    break;
+                }
+            }
+        }
+    }
+    env.undo(mark);
+    env.pop_frame(base);
+    result
+}
+
+/// Where the elided children of a derivation stand: before the next kept child, or after the
+/// last leaf; with interleaving, in any state from `from` on up to that place.
+struct Slots<'a> {
+    child_starts: &'a [usize],
+    k: usize,
+    from: usize,
+}
+
+/// Which elided children are checked before the precondition, and which after. Top down, a
+/// task's parameters are known before its precondition is; bottom up, a parameter that only
+/// an elided child passes on (`(get-to ?veh ?place)` left empty) is not, and a negated literal
+/// on it would fail for the wrong reason. So a child whose arguments are all known from the
+/// kept children, or head parameters not yet known, and that fixes at least one of the
+/// latter, comes first; the others need the precondition's bindings and come after it.
+fn elided_order(
+    eval: &Evaluator<'_>,
+    env: &Env,
+    method: &crate::ir::Method,
+    e: &CauseEntry,
+    base: usize,
+) -> (SmallVec<[usize; 2]>, SmallVec<[usize; 2]>) {
+    let in_head = |v: &crate::ir::VarId| method.head.iter().any(|h| matches!(h, Term::Var(x) if x == v));
+    let known = |t: &Term| eval.try_value(env, t, base).is_ok_and(|v| v.is_some());
+    (0..e.elided.len()).partition(|&i| {
+        let args = &e.elided[i].1.args;
+        let fixes = args.iter().any(|t| matches!(t, Term::Var(v) if in_head(v)) && !known(t));
+        fixes && args.iter().all(|t| known(t) || matches!(t, Term::Var(v) if in_head(v)))
+    })
+}
+
+/// Checks, one after another, that the elided children `which` can decompose to nothing in a
+/// state where they may stand.
+#[allow(clippy::too_many_arguments)]
+fn elided(
+    cx: &Cx<'_>,
+    env: &mut Env,
+    e: &CauseEntry,
+    slots: &Slots<'_>,
+    which: &[usize],
+    base: usize,
+    i: usize,
+    done: &mut dyn FnMut(&mut Env) -> Flow,
+) -> Flow {
+    let Some(&index) = which.get(i) else { return done(env) };
+    let (at, template) = &e.elided[index];
+    let place = slots.child_starts.get(*at).copied().unwrap_or(slots.k);
+    let positions = [slots.from, place];
+    let earliest = usize::from(slots.from >= place);
+    for &position in &positions[earliest..] {
+        let state = &cx.obs.states[position];
+        let flow = super::empty::empty(cx.domain, &cx.causes.nullable, state, env, template, base, 0, &mut |env| {
+            elided(cx, env, e, slots, which, base, i + 1, done)
+        });
+        if flow.is_break() {
+            return flow;
+        }
+    }
+    ControlFlow::Continue(())
+}
