@@ -172,3 +172,42 @@ proptest::proptest! {
         }
     }
 }
+
+#[test]
+fn explain_covers_interleaved_actions_and_reports_its_bound() {
+    let dir = common::scratch("interleave-bound");
+    let obs = dir.join("obs.json");
+    std::fs::write(&obs, r#"{"actions": [["!a", "one"], ["!b", "one"], ["!a", "two"], ["!b", "two"]]}"#)
+        .expect("write");
+    let explain = |extra: &[&str]| {
+        let path = obs.to_str().expect("path");
+        let mut args =
+            vec!["explain", "tests/cases/po/pairs.htn", path, "--format", "json", "--parsimony", "top-level"];
+        args.extend_from_slice(extra);
+        let run = common::htnc(&args);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        serde_json::from_str::<serde_json::Value>(&run.stdout).expect("JSON")
+    };
+    // Unbounded: `(two)` covers all four actions, its `(pair a)` the interleaved {0, 2}.
+    let free = explain(&[]);
+    assert_eq!((free["status"].as_str(), free["interleave_bound"].is_null()), (Some("complete"), true), "{free}");
+    assert_eq!(free["counts"]["top_level"], 2, "{free}");
+    let two =
+        free["covers"].as_array().expect("covers").iter().find(|c| c["roots"].as_array().is_some_and(|r| r.len() == 1));
+    let tree = &two.expect("a single-root cover")["roots"][0]["tree"];
+    assert_eq!(tree["task"], serde_json::json!(["two"]));
+    assert_eq!(tree["children"][0]["leaves"], serde_json::json!([0, 2]), "{tree}");
+    // One other observation inside a node is enough for these covers (the status still says
+    // that pairs reaching further were left out unexamined); none is not, and the status says so.
+    let one = explain(&["--max-interleave", "1"]);
+    assert_eq!((one["status"].as_str(), one["interleave_bound"].as_u64()), (Some("interleave-bound"), Some(1)));
+    assert_eq!(one["counts"]["top_level"], 2, "{one}");
+    let none = explain(&["--max-interleave", "0"]);
+    assert_eq!(
+        (none["status"].as_str(), none["interleave_bound"].as_u64()),
+        (Some("interleave-bound"), Some(0)),
+        "{none}"
+    );
+    assert_eq!(none["counts"]["top_level"], 1, "{none}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -233,21 +233,16 @@ impl Builder<'_, '_> {
 
     /// The states a parent by this entry with its first leaf at `j` may have been reduced in:
     /// the actions just before `j` may belong to tasks that interleave with it (done after its
-    /// reduction, before its first action), back to the first that cannot, and at most
-    /// `--max-interleave` of them.
-    fn reductions(&mut self, entry: u32, j: usize) -> SmallVec<[usize; 4]> {
+    /// reduction, before its first action), back to the first that cannot.
+    fn reductions(&self, entry: u32, j: usize) -> SmallVec<[usize; 4]> {
         let (cx, po) = (self.cx, self.po);
         let parent = cx.causes.entries[entry as usize].parent;
-        let reach = self.bound.unwrap_or(usize::MAX);
         let mut at: SmallVec<[usize; 4]> = SmallVec::new();
         at.push(j);
         let mut from = j;
-        while from > 0 && j - from < reach && po.may_fill(parent, cx.obs.actions[from - 1].task) {
+        while from > 0 && po.may_fill(parent, cx.obs.actions[from - 1].task) {
             from -= 1;
             at.push(from);
-        }
-        if from > 0 && j - from == reach && po.may_fill(parent, cx.obs.actions[from - 1].task) {
-            self.table.interleave_cut = true;
         }
         at
     }
