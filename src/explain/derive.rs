@@ -25,7 +25,8 @@ pub(super) struct Place<'a> {
 }
 
 /// Every parent intention that the CAUSES entry yields for these children, reduced in one of
-/// the place's states.
+/// the place's states. The children are unified with the entry once; only the precondition,
+/// the earlier branches and the elided children depend on the state.
 pub(super) fn parents(
     cx: &Cx<'_>,
     table: &Table,
@@ -35,33 +36,52 @@ pub(super) fn parents(
     place: Place<'_>,
     out: &mut Vec<Parent>,
 ) -> Result<(), EvalError> {
-    place.reductions.iter().try_for_each(|&at| parents_at(cx, table, env, entry, children, place, at, out))
-}
-
-/// The parents reduced in the state before observation `at`: its precondition (and the
-/// failure of earlier branches) holds there, and each empty subtask can be empty in some state
-/// from there to its place (exactly at its place when the parent cannot interleave).
-#[allow(clippy::too_many_arguments)]
-fn parents_at(
-    cx: &Cx<'_>,
-    table: &Table,
-    env: &mut Env,
-    entry: u32,
-    children: &[NodeId],
-    place: Place<'_>,
-    at: usize,
-    out: &mut Vec<Parent>,
-) -> Result<(), EvalError> {
     let e = &cx.causes.entries[entry as usize];
     let method = &cx.domain.methods[e.method.index()];
-    let branch = &method.branches[e.branch];
-    let (j, k) = (place.j, place.k);
-    let eval = Evaluator::new(cx.domain, &cx.obs.states[at]);
+    // Unifying reads no facts: any state's evaluator will do.
+    let eval = Evaluator::new(cx.domain, &cx.obs.states[place.j]);
     let mark = env.mark();
     let base = env.push_frame(method.vars.len());
     let mut deferred: Vec<(&Term, &Value)> = Vec::new();
-    let mut ok = true;
-    'unify: for (template, &child) in e.children.iter().zip(children) {
+    let mut result = unify_children(&eval, env, e, table, children, base, &mut deferred);
+    if let Ok(true) = result {
+        // Only an elided child needs to know where the kept ones start.
+        let child_starts: Vec<usize> = if e.elided.is_empty() {
+            Vec::new()
+        } else {
+            children.iter().map(|&c| table.node(c).start as usize).collect()
+        };
+        let (early, late) = elided_order(&eval, env, method, e, base);
+        let matched = Matched { e, deferred: &deferred, early: &early, late: &late, base };
+        for &at in place.reductions {
+            // An empty subtask of a parent that may interleave stands where the parent was
+            // reduced or at its place; otherwise exactly at its place.
+            let from = if place.reductions.len() > 1 { at } else { usize::MAX };
+            let slots = Slots { child_starts: &child_starts, k: place.k, from };
+            if let Err(err) = parents_in(cx, env, &matched, &slots, at, out) {
+                result = Err(err);
+                break;
+            }
+        }
+    }
+    env.undo(mark);
+    env.pop_frame(base);
+    result.map(|_| ())
+}
+
+/// Unifies the entry's kept children with the child nodes in the frame at `base`; arguments
+/// computed by hooks are left in `deferred` to be compared once the precondition has bound
+/// their inputs. Whether they unify.
+fn unify_children<'e>(
+    eval: &Evaluator<'_>,
+    env: &mut Env,
+    e: &'e CauseEntry,
+    table: &'e Table,
+    children: &[NodeId],
+    base: usize,
+    deferred: &mut Vec<(&'e Term, &'e Value)>,
+) -> Result<bool, EvalError> {
+    for (template, &child) in e.children.iter().zip(children) {
         for (t, a) in template.args.iter().zip(table.node(child).intention.args.iter()) {
             match (t, a) {
                 // An unknown argument constrains nothing.
@@ -69,69 +89,84 @@ fn parents_at(
                 (Term::Call(_), Some(v)) => deferred.push((t, v)),
                 (t, Some(v)) => {
                     if !eval.unify_in_fresh_frame(env, t, base, v)? {
-                        ok = false;
-                        break 'unify;
+                        return Ok(false);
                     }
                 }
             }
         }
     }
-    let mut result = Ok(());
-    if ok {
-        // Only an elided child needs to know where the kept ones start.
-        let child_starts: Vec<usize> = if e.elided.is_empty() {
-            Vec::new()
-        } else {
-            children.iter().map(|&c| table.node(c).start as usize).collect()
-        };
-        let empty_from = if place.reductions.len() > 1 || at < j { at } else { usize::MAX };
-        let (early, late) = elided_order(&eval, env, method, e, base);
-        let slots = Slots { child_starts: &child_starts, k, from: empty_from };
-        let flow = elided(cx, env, e, &slots, &early, base, 0, &mut |env| {
-            eval.satisfy(env, &branch.pre, base, &mut |env| {
-                for (t, v) in &deferred {
-                    match eval.value(env, t, base) {
-                        Ok(x) if x == **v => {}
-                        Ok(_) => return ControlFlow::Continue(()),
+    Ok(true)
+}
+
+/// An entry unified with its children, ready to be checked in a state.
+struct Matched<'m> {
+    e: &'m CauseEntry,
+    deferred: &'m [(&'m Term, &'m Value)],
+    /// Elided children checked before the precondition, and after it.
+    early: &'m [usize],
+    late: &'m [usize],
+    base: usize,
+}
+
+/// The parents reduced in the state before observation `at`: its precondition (and the
+/// failure of earlier branches) holds there, and each elided child can be empty where it may
+/// stand.
+fn parents_in(
+    cx: &Cx<'_>,
+    env: &mut Env,
+    m: &Matched<'_>,
+    slots: &Slots<'_>,
+    at: usize,
+    out: &mut Vec<Parent>,
+) -> Result<(), EvalError> {
+    let (e, base) = (m.e, m.base);
+    let method = &cx.domain.methods[e.method.index()];
+    let branch = &method.branches[e.branch];
+    let eval = Evaluator::new(cx.domain, &cx.obs.states[at]);
+    let mark = env.mark();
+    let flow = elided(cx, env, e, slots, m.early, base, 0, &mut |env| {
+        eval.satisfy(env, &branch.pre, base, &mut |env| {
+            for (t, v) in m.deferred {
+                match eval.value(env, t, base) {
+                    Ok(x) if x == **v => {}
+                    Ok(_) => return ControlFlow::Continue(()),
+                    Err(err) => return Stop::fail(err),
+                }
+            }
+            elided(cx, env, e, slots, m.late, base, 0, &mut |env| {
+                let mut args = IntentionArgs::with_capacity(method.head.len());
+                for t in method.head.iter() {
+                    match eval.try_value(env, t, base) {
+                        Ok(v) => args.push(v),
                         Err(err) => return Stop::fail(err),
                     }
                 }
-                elided(cx, env, e, &slots, &late, base, 0, &mut |env| {
-                    let mut args = IntentionArgs::with_capacity(method.head.len());
-                    for t in method.head.iter() {
-                        match eval.try_value(env, t, base) {
-                            Ok(v) => args.push(v),
-                            Err(err) => return Stop::fail(err),
-                        }
-                    }
-                    let mut empty = Vec::with_capacity(e.elided.len());
-                    for (_, template) in e.elided.iter() {
-                        match template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>() {
-                            Ok(a) => empty.push(a),
-                            Err(err) => return Stop::fail(err),
-                        }
-                    }
-                    match earlier_branch_holds(&eval, env, e, &args) {
-                        Ok(true) => {}
-                        Ok(false) => {
-                            let parent = Parent { args, empty: empty.into() };
-                            if !out.contains(&parent) {
-                                out.push(parent);
-                            }
-                        }
+                let mut empty = Vec::with_capacity(e.elided.len());
+                for (_, template) in e.elided.iter() {
+                    match template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>() {
+                        Ok(a) => empty.push(a),
                         Err(err) => return Stop::fail(err),
                     }
-                    ControlFlow::Continue(())
-                })
+                }
+                match earlier_branch_holds(&eval, env, e, &args) {
+                    Ok(true) => {}
+                    Ok(false) => {
+                        let parent = Parent { args, empty: empty.into() };
+                        if !out.contains(&parent) {
+                            out.push(parent);
+                        }
+                    }
+                    Err(err) => return Stop::fail(err),
+                }
+                ControlFlow::Continue(())
             })
-        });
-        if let ControlFlow::Break(Stop::Error(err)) = flow {
-            result = Err(*err);
-        }
-    }
+        })
+    });
     env.undo(mark);
-    env.pop_frame(base);
-    result
+    match flow {
+        ControlFlow::Break(Stop::Error(err)) => Err(*err),
+        _ => Ok(()),
+    }
 }
 
 /// SHOP's if-then-else: the branch applies only if no earlier branch's precondition holds
