@@ -172,6 +172,27 @@ fn relation(partial: bool) -> impl Strategy<Value = Relation> {
         })
 }
 
+/// Checks EXPLAIN's top-level and minimum-cardinality covers and counts against the oracle's
+/// covers; returns the top-level explanation.
+fn check_covers(
+    d: &htnc::CompiledDomain,
+    o: &htnc::explain::Observations,
+    r: &Relation,
+    expected: &BTreeSet<Cover>,
+) -> Result<htnc::explain::Explanation, TestCaseError> {
+    let tl = common::explain(d, o, Parsimony::TopLevel);
+    prop_assert_eq!(common::cover_set(d, &tl), as_strings(r, expected), "relation:\n{}", source(r));
+    prop_assert_eq!(&tl.counts.top_level, &Some(htnc::explain::Count::from(expected.len())));
+
+    let mc = common::explain(d, o, Parsimony::MinCardinality);
+    let min = expected.iter().map(Vec::len).min();
+    let minimal: BTreeSet<Cover> = expected.iter().filter(|c| Some(c.len()) == min).cloned().collect();
+    prop_assert_eq!(mc.counts.cardinality, min.map(|m| m as i64));
+    prop_assert_eq!(&mc.counts.min_cardinality, &Some(htnc::explain::Count::from(minimal.len())));
+    prop_assert_eq!(common::cover_set(d, &mc), as_strings(r, &minimal));
+    Ok(tl)
+}
+
 fn as_strings(r: &Relation, covers: &BTreeSet<Cover>) -> BTreeSet<Vec<String>> {
     covers.iter().map(|c| c.iter().map(|(u, j, k)| format!("({}) [{j},{k})", name(r, *u))).collect()).collect()
 }
@@ -185,18 +206,7 @@ proptest! {
         let d = common::compile("random.htn", &source(&r));
         let actions: Vec<String> = obs.iter().map(|&s| format!("[\"{}\"]", name(&r, s))).collect();
         let o = common::observations(&d, &format!("{{\"actions\": [{}]}}", actions.join(",")));
-        let expected = oracle(&r, &obs);
-
-        let tl = common::explain(&d, &o, Parsimony::TopLevel);
-        prop_assert_eq!(common::cover_set(&d, &tl), as_strings(&r, &expected), "relation:\n{}", source(&r));
-        prop_assert_eq!(&tl.counts.top_level, &Some(htnc::explain::Count::from(expected.len())));
-
-        let mc = common::explain(&d, &o, Parsimony::MinCardinality);
-        let min = expected.iter().map(Vec::len).min();
-        let minimal: BTreeSet<Cover> = expected.iter().filter(|c| Some(c.len()) == min).cloned().collect();
-        prop_assert_eq!(mc.counts.cardinality, min.map(|m| m as i64));
-        prop_assert_eq!(&mc.counts.min_cardinality, &Some(htnc::explain::Count::from(minimal.len())));
-        prop_assert_eq!(common::cover_set(&d, &mc), as_strings(&r, &minimal));
+        check_covers(&d, &o, &r, &oracle(&r, &obs))?;
     }
 }
 
@@ -304,19 +314,8 @@ fn interleaved_case(r: &Relation, obs: &[usize]) -> Result<bool, TestCaseError> 
     let d = common::compile("random.htn", &source(r));
     let actions: Vec<String> = obs.iter().map(|&s| format!("[\"{}\"]", name(r, s))).collect();
     let o = common::observations(&d, &format!("{{\"actions\": [{}]}}", actions.join(",")));
-    let expected = interleaved_oracle(r, obs);
-
-    let tl = common::explain(&d, &o, Parsimony::TopLevel);
+    let tl = check_covers(&d, &o, r, &interleaved_oracle(r, obs))?;
     prop_assert_eq!(tl.status, htnc::explain::Status::Complete);
-    prop_assert_eq!(common::cover_set(&d, &tl), as_strings(r, &expected), "relation:\n{}", source(r));
-    prop_assert_eq!(&tl.counts.top_level, &Some(htnc::explain::Count::from(expected.len())));
-
-    let mc = common::explain(&d, &o, Parsimony::MinCardinality);
-    let min = expected.iter().map(Vec::len).min();
-    let minimal: BTreeSet<Cover> = expected.iter().filter(|c| Some(c.len()) == min).cloned().collect();
-    prop_assert_eq!(mc.counts.cardinality, min.map(|m| m as i64));
-    prop_assert_eq!(&mc.counts.min_cardinality, &Some(htnc::explain::Count::from(minimal.len())));
-    prop_assert_eq!(common::cover_set(&d, &mc), as_strings(r, &minimal));
 
     let options = htnc::explain::Options {
         parsimony: Parsimony::TopLevel,
