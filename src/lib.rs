@@ -17,6 +17,7 @@ pub mod logic;
 pub mod output;
 pub mod pipeline;
 pub mod planner;
+pub mod recognize;
 pub mod source;
 pub mod stack;
 pub mod suggest;

@@ -12,6 +12,13 @@ pub struct Intention {
     pub args: IntentionArgs,
 }
 
+impl Intention {
+    /// Whether it is `other` wherever its own arguments are known.
+    pub fn agrees(&self, other: &Intention) -> bool {
+        self.task == other.task && self.args.iter().zip(other.args.iter()).all(|(a, b)| a.is_none() || a == b)
+    }
+}
+
 /// The arguments of an intention.
 pub type IntentionArgs = smallvec::SmallVec<[Option<Value>; 4]>;
 

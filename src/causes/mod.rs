@@ -78,6 +78,8 @@ pub struct Causes {
 struct TrieNode {
     next: FxHashMap<TaskId, u32>,
     entries: Vec<u32>,
+    /// Entries whose child sequence starts with this prefix (or is it), for unfinished nodes.
+    under: Vec<u32>,
 }
 
 /// A trie position: the child names read so far.
@@ -98,6 +100,12 @@ impl Causes {
     /// The entries whose child sequence is exactly this prefix.
     pub fn entries_at(&self, at: Prefix) -> &[u32] {
         &self.trie[at.0 as usize].entries
+    }
+
+    /// The entries whose child sequence starts with this prefix, itself included: the ways a
+    /// parent may go on after these children (`explain --prefix`).
+    pub fn entries_under(&self, at: Prefix) -> &[u32] {
+        &self.trie[at.0 as usize].under
     }
 
     /// Whether any longer child sequence starts with this prefix.
@@ -314,6 +322,7 @@ pub fn compile(domain: &Domain) -> Compiled {
                 trie.push(TrieNode::default());
             }
             at = n as usize;
+            trie[at].under.extend_from_slice(ids);
         }
         trie[at].entries.extend_from_slice(ids);
     }

@@ -36,9 +36,19 @@ pub struct Eval {
     /// Write one JSON line per session.
     #[arg(long)]
     sessions_out: Option<PathBuf>,
-    /// Write the histograms of cover counts as an SVG figure.
+    /// Write the histograms of cover counts as an SVG figure (with --prefix-curve, the
+    /// curves instead).
     #[arg(long)]
     plot: Option<PathBuf>,
+    /// Skip the first N sessions (to evaluate on sessions held out from `htnc priors`).
+    #[arg(long, default_value_t = 0)]
+    skip: usize,
+    /// Also recognise every prefix of every session and report the curve (`prefix_curve`).
+    #[arg(long)]
+    prefix_curve: bool,
+    /// Method-choice probabilities for --prefix-curve (default: uniform).
+    #[arg(long, value_name = "FILE", requires = "prefix_curve")]
+    priors: Option<PathBuf>,
 }
 
 fn write(path: &PathBuf, text: &str) -> Result<(), CliError> {
@@ -68,9 +78,12 @@ impl Eval {
             },
             None => Vec::new(),
         };
-        let sessions = match eval::read_corpus(&self.corpus, self.limit) {
-            Ok(s) => s,
-            Err(errors) => return Ok(corpus_error(&errors)),
+        let Some(sessions) = super::recognize::read_sessions(&self.corpus, self.skip, self.limit) else {
+            return Ok(ExitCode::from(1));
+        };
+        let model = match &self.priors {
+            Some(p) => super::recognize::read_model(&d.domain, p)?,
+            None => htnc::explain::Model::uniform(&d.domain),
         };
         let bar = if std::io::stderr().is_terminal() {
             indicatif::ProgressBar::new(sessions.len() as u64)
@@ -83,8 +96,14 @@ impl Eval {
         );
         let options = EvalOptions { timeout: Some(self.timeout_per_session), jobs: self.jobs };
         let outcomes = eval::evaluate(&d.domain, &d.causes, &common_state, &sessions, &options, &|| bar.inc(1));
+        let curves = self.prefix_curve.then(|| {
+            bar.set_position(0);
+            let timeout = Some(self.timeout_per_session);
+            eval::curve::prefix_curves(&d.domain, &d.causes, &common_state, &sessions, &model, timeout, &|| bar.inc(1))
+        });
         bar.finish_and_clear();
-        let report = Report::new(&outcomes, started.elapsed().as_secs_f64(), eval::peak_memory());
+        let mut report = Report::new(&outcomes, started.elapsed().as_secs_f64(), eval::peak_memory());
+        report.prefix_curve = curves.as_deref().map(eval::curve::Curve::new);
         if let Some(path) = &self.sessions_out {
             let io = |source| CliError::Io { path: path.display().to_string(), source };
             let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
@@ -97,7 +116,11 @@ impl Eval {
             write(path, &common::json(&report))?;
         }
         if let Some(path) = &self.plot {
-            match report.svg() {
+            let svg = match &report.prefix_curve {
+                Some(c) => c.svg(),
+                None => report.svg(),
+            };
+            match svg {
                 Ok(svg) => write(path, &svg)?,
                 Err(e) => return Err(CliError::Usage(format!("cannot draw the histograms: {e}"))),
             }

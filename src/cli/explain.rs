@@ -48,6 +48,10 @@ pub struct Explain {
     /// `timings` in the JSON.
     #[arg(long)]
     timings: bool,
+    /// Prefix covers: the observations may stop before the last intention is finished; its
+    /// tree is then unfinished, and a completion of it is searched from the last state.
+    #[arg(long)]
+    prefix: bool,
 }
 
 impl Explain {
@@ -73,6 +77,8 @@ impl Explain {
             timeout: self.timeout,
             max_nodes: self.max_nodes,
             max_interleave: self.max_interleave,
+            prefix: self.prefix,
+            complete_last_roots_only: false,
         };
         let explanation = match explain::explain(&d.domain, &d.causes, &obs, &options) {
             Ok(e) => e,

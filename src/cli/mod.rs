@@ -10,6 +10,7 @@ mod generate;
 mod hooks;
 mod imitate;
 mod plan;
+mod recognize;
 mod verify;
 
 use std::process::ExitCode;
@@ -38,6 +39,10 @@ enum Command {
     Export(export::Export),
     /// Plan a problem (SHOP2 semantics).
     Plan(plan::Plan),
+    /// Learn method-choice probabilities from the true trees of a plan corpus.
+    Priors(recognize::Priors),
+    /// Recognise the goals a plan prefix may serve, ranked by probability.
+    Recognize(recognize::Recognize),
     /// Generate a plan-recognition corpus (JSON lines) by random planning.
     Generate(generate::Generate),
     /// List the built-in hooks.
@@ -78,6 +83,8 @@ impl Cli {
             Command::Explain(c) => c.run(),
             Command::Export(c) => c.run(),
             Command::Plan(c) => c.run(),
+            Command::Priors(c) => c.run(),
+            Command::Recognize(c) => c.run(),
             Command::Generate(c) => c.run(),
             Command::Hooks(c) => c.run(),
             Command::Imitate(c) => c.run(),

@@ -2,6 +2,8 @@
 //! against its ground-truth goal.
 
 mod corpus;
+pub mod curve;
+pub mod priors;
 mod report;
 mod truth;
 

@@ -108,6 +108,9 @@ pub struct Report {
     pub wall_seconds: f64,
     /// Peak resident memory of the process, where the system reports it.
     pub peak_memory_bytes: Option<u64>,
+    /// Online recognition of every prefix (`--prefix-curve`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub prefix_curve: Option<super::curve::Curve>,
 }
 
 fn quantile(sorted: &[f64], q: f64) -> f64 {
@@ -116,6 +119,18 @@ fn quantile(sorted: &[f64], q: f64) -> f64 {
     }
     let i = ((sorted.len() as f64 - 1.0) * q).round() as usize;
     sorted[i.min(sorted.len() - 1)]
+}
+
+/// Mean, median, 99th percentile and maximum of some durations.
+pub(super) fn time_stats(mut times: Vec<f64>) -> TimeStats {
+    times.sort_by(f64::total_cmp);
+    let n = times.len();
+    TimeStats {
+        mean: if n == 0 { 0.0 } else { times.iter().sum::<f64>() / n as f64 },
+        median: quantile(&times, 0.5),
+        p99: quantile(&times, 0.99),
+        max: times.last().copied().unwrap_or(0.0),
+    }
 }
 
 fn subset<'a>(outcomes: impl Iterator<Item = &'a Outcome>) -> Subset {
@@ -139,8 +154,7 @@ impl Report {
     pub fn new(outcomes: &[Outcome], wall_seconds: f64, peak_memory_bytes: Option<u64>) -> Report {
         let n = outcomes.len();
         let count = |f: &dyn Fn(&Outcome) -> bool| outcomes.iter().filter(|o| f(o)).count();
-        let mut times: Vec<f64> = outcomes.iter().map(|o| o.seconds).collect();
-        times.sort_by(f64::total_cmp);
+        let times: Vec<f64> = outcomes.iter().map(|o| o.seconds).collect();
         let mut misses: IndexMap<Miss, usize> = IndexMap::new();
         for o in outcomes {
             if let Some(m) = o.miss {
@@ -162,14 +176,10 @@ impl Report {
             misses,
             top_level_histogram: Histogram::of(outcomes.iter().filter_map(|o| o.top_level.as_ref())),
             min_cardinality_histogram: Histogram::of(outcomes.iter().filter_map(|o| o.min_cardinality.as_ref())),
-            seconds_per_session: TimeStats {
-                mean: if n == 0 { 0.0 } else { times.iter().sum::<f64>() / n as f64 },
-                median: quantile(&times, 0.5),
-                p99: quantile(&times, 0.99),
-                max: times.last().copied().unwrap_or(0.0),
-            },
+            seconds_per_session: time_stats(times),
             wall_seconds,
             peak_memory_bytes,
+            prefix_curve: None,
         }
     }
 
@@ -226,6 +236,9 @@ impl Report {
         match self.peak_memory_bytes {
             Some(b) => out.push_str(&format!("peak memory: {:.1} MiB\n", b as f64 / (1024.0 * 1024.0))),
             None => out.push_str("peak memory: not reported by this system\n"),
+        }
+        if let Some(c) = &self.prefix_curve {
+            out.push_str(&c.text());
         }
         out
     }

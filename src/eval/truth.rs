@@ -34,8 +34,8 @@ pub fn covers(table: &Table, goal: &Intention, n: u32) -> bool {
 }
 
 /// Whether an inferred intention is the goal where it is known.
-fn agrees(found: &Intention, goal: &Intention) -> bool {
-    found.task == goal.task && found.args.iter().zip(goal.args.iter()).all(|(f, g)| f.is_none() || f == g)
+pub(super) fn agrees(found: &Intention, goal: &Intention) -> bool {
+    found.agrees(goal)
 }
 
 /// A node of the true tree that the explanation lacks.

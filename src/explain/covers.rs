@@ -137,6 +137,114 @@ impl Graph {
         self.states.get(state as usize).is_some_and(|s| s.pos == self.n) && (!cover.is_empty() || self.n == 0)
     }
 
+    /// For each node that ends some cover (optimal for `objective`, or any), the total
+    /// weight of those covers, a cover weighing the product of its roots' weights.
+    pub fn last_roots(
+        &self,
+        table: &Table,
+        objective: Option<Objective>,
+        weight: &dyn Fn(NodeId) -> f64,
+    ) -> Vec<(NodeId, f64)> {
+        let mut ahead = vec![0.0; self.states.len()];
+        let mut order: Vec<u32> =
+            (0..self.states.len() as u32).filter(|&s| !self.states[s as usize].count.is_zero()).collect();
+        order.sort_by_key(|&s| self.states[s as usize].pos);
+        let mut last: Vec<(NodeId, f64)> = Vec::new();
+        if let Some(start) = ahead.first_mut() {
+            *start = 1.0;
+        }
+        for s in order {
+            let state = &self.states[s as usize];
+            let a = ahead[s as usize];
+            if a == 0.0 {
+                continue;
+            }
+            for &(root, t) in self.next(state) {
+                if !self.on_optimal(table, objective, state, root, t) {
+                    continue;
+                }
+                let via = a * weight(root);
+                if self.states[t as usize].pos == self.n {
+                    match last.iter_mut().find(|(r, _)| *r == root) {
+                        Some((_, w)) => *w += via,
+                        None => last.push((root, via)),
+                    }
+                } else {
+                    ahead[t as usize] += via;
+                }
+            }
+        }
+        last
+    }
+
+    /// The heaviest covers (a cover weighs the product of its roots' weights): the weight, how
+    /// many covers have it (within a relative 1e-12), and the first `limit` of them.
+    pub fn heaviest(&self, weight: &dyn Fn(NodeId) -> f64, limit: usize) -> Option<(f64, Count, Vec<Vec<NodeId>>)> {
+        self.states.first().filter(|s| !s.count.is_zero())?;
+        let mut order: Vec<u32> = (0..self.states.len() as u32).collect();
+        order.sort_by_key(|&s| std::cmp::Reverse(self.states[s as usize].pos));
+        let mut best = vec![0.0f64; self.states.len()];
+        let mut ties = vec![Count::ZERO; self.states.len()];
+        let tied = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs());
+        for s in order {
+            let state = &self.states[s as usize];
+            if state.pos == self.n {
+                (best[s as usize], ties[s as usize]) = (1.0, Count::ONE);
+                continue;
+            }
+            let via = |&(root, t): &(NodeId, u32)| weight(root) * best[t as usize];
+            let b = self.next(state).iter().map(via).fold(0.0, f64::max);
+            let mut count = Count::ZERO;
+            for e in self.next(state).iter().filter(|e| b > 0.0 && tied(via(e), b)) {
+                count.add(&ties[e.1 as usize]);
+            }
+            (best[s as usize], ties[s as usize]) = (b, count);
+        }
+        let mut covers = Vec::new();
+        let mut path = Vec::new();
+        self.tied_paths(0, &best, weight, &tied, limit, &mut path, &mut covers);
+        Some((best[0], ties[0].clone(), covers))
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn tied_paths(
+        &self,
+        s: u32,
+        best: &[f64],
+        weight: &dyn Fn(NodeId) -> f64,
+        tied: &dyn Fn(f64, f64) -> bool,
+        limit: usize,
+        path: &mut Vec<NodeId>,
+        out: &mut Vec<Vec<NodeId>>,
+    ) {
+        crate::stack::deep(|| {
+            let state = &self.states[s as usize];
+            if out.len() >= limit {
+                return;
+            }
+            if state.pos == self.n {
+                out.push(path.clone());
+                return;
+            }
+            for &(root, t) in self.next(state) {
+                if best[s as usize] > 0.0 && tied(weight(root) * best[t as usize], best[s as usize]) {
+                    path.push(root);
+                    self.tied_paths(t, best, weight, tied, limit, path, out);
+                    path.pop();
+                }
+            }
+        })
+    }
+
+    /// Whether the edge from `state` by `root` into `t` lies on a cover optimal for the
+    /// objective (every edge, without one).
+    fn on_optimal(&self, table: &Table, objective: Option<Objective>, state: &State, root: NodeId, t: u32) -> bool {
+        objective.is_none_or(|o| {
+            let k = o.index();
+            o.combine(o.root_value(table.node(root)), self.states[t as usize].best[k]) == state.best[k]
+        })
+    }
+
     /// Covers in order, lazily: all top-level ones, or those optimal for an objective.
     pub fn covers<'g>(&'g self, table: &'g Table, objective: Option<Objective>) -> CoverIter<'g> {
         let stack = if self.count().is_zero() { Vec::new() } else { vec![(0, 0)] };
@@ -172,14 +280,7 @@ impl Iterator for CoverIter<'_> {
                 continue;
             };
             *i += 1;
-            let admissible = match self.objective {
-                None => true,
-                Some(o) => {
-                    let k = o.index();
-                    let via = o.combine(o.root_value(self.table.node(root)), self.graph.states[t as usize].best[k]);
-                    via == state.best[k]
-                }
-            };
+            let admissible = self.graph.on_optimal(self.table, self.objective, state, root, t);
             if admissible {
                 self.path.push(root);
                 self.stack.push((t, 0));
@@ -260,7 +361,8 @@ impl Solver<'_, '_> {
             let mut descend = None;
             while let Some(root) = v.roots.next() {
                 // Roots follow one another: one whose subtree interleaves is no root.
-                if !self.table.node(root).is_contiguous() || self.mid_level(&v.window, root) {
+                let node = self.table.node(root);
+                if !node.is_contiguous() || !self.table.may_be_root(root) || self.mid_level(&v.window, root) {
                     continue;
                 }
                 // The last `keep` of the window and the new root.
@@ -355,7 +457,11 @@ impl Solver<'_, '_> {
             for name in names {
                 at = at.and_then(|p| self.cx.causes.step(p, name));
             }
-            if at.is_none_or(|p| self.cx.causes.entries_at(p).is_empty()) {
+            // A window that reaches the last observation may be the start of an unfinished
+            // parent's children (`--prefix`): any entry that starts with its names counts.
+            let to_end = self.table.node(root).end == self.graph.n;
+            let causes = self.cx.causes;
+            if at.is_none_or(|p| if to_end { causes.entries_under(p) } else { causes.entries_at(p) }.is_empty()) {
                 continue;
             }
             let mut seq: SmallVec<[NodeId; 8]> = SmallVec::from_slice(&window[start..]);

@@ -22,6 +22,17 @@ pub(super) struct Place<'a> {
     /// The states it may have been reduced in: `[j]`, unless actions of other tasks may come
     /// between its reduction and its first leaf (they interleave).
     pub reductions: &'a [usize],
+    /// For an unfinished parent, how many of the entry's kept children are observed: the
+    /// others, and the elided children after the last of these, are still to be done.
+    pub pending_after: Option<usize>,
+}
+
+impl Place<'_> {
+    /// Whether the entry's elided child standing before kept child `at` is observed empty
+    /// (rather than still to be done).
+    fn observed(&self, at: usize) -> bool {
+        self.pending_after.is_none_or(|i| at < i)
+    }
 }
 
 /// Every parent intention that the CAUSES entry yields for these children, reduced in one of
@@ -51,14 +62,21 @@ pub(super) fn parents(
         } else {
             children.iter().map(|&c| table.node(c).start as usize).collect()
         };
-        let (early, late) = elided_order(&eval, env, method, e, base);
-        let matched = Matched { e, deferred: &deferred, early: &early, late: &late, base };
+        let (early, late) = elided_order(&eval, env, method, e, base, &place);
+        let fixed: Vec<bool> =
+            method.head.iter().map(|h| eval.try_value(env, h, base).is_ok_and(|v| v.is_some())).collect();
+        let matched = Matched { e, deferred: &deferred, early: &early, late: &late, base, fixed: &fixed };
         for &at in place.reductions {
             // An empty subtask of a parent that may interleave stands where the parent was
             // reduced or at its place; otherwise exactly at its place.
             let from = if place.reductions.len() > 1 { at } else { usize::MAX };
-            let slots = Slots { child_starts: &child_starts, k: place.k, from };
-            if let Err(err) = parents_in(cx, env, &matched, &slots, at, out) {
+            let slots = Slots {
+                child_starts: &child_starts,
+                k: place.k,
+                from,
+                head: place.pending_after.map(|_| &method.head[..]),
+            };
+            if let Err(err) = parents_in(cx, env, &matched, &slots, at, &place, out) {
                 result = Err(err);
                 break;
             }
@@ -106,6 +124,8 @@ struct Matched<'m> {
     early: &'m [usize],
     late: &'m [usize],
     base: usize,
+    /// Which head arguments the children fix (the same in every satisfier).
+    fixed: &'m [bool],
 }
 
 /// The parents reduced in the state before observation `at`: its precondition (and the
@@ -117,12 +137,14 @@ fn parents_in(
     m: &Matched<'_>,
     slots: &Slots<'_>,
     at: usize,
+    place: &Place<'_>,
     out: &mut Vec<Parent>,
 ) -> Result<(), EvalError> {
     let (e, base) = (m.e, m.base);
     let method = &cx.domain.methods[e.method.index()];
     let branch = &method.branches[e.branch];
     let eval = Evaluator::new(cx.domain, &cx.obs.states[at]);
+    let eval = if place.pending_after.is_some() { eval.open_head(base, &method.head) } else { eval };
     let mark = env.mark();
     let flow = elided(cx, env, e, slots, m.early, base, 0, &mut |env| {
         eval.satisfy(env, &branch.pre, base, &mut |env| {
@@ -142,17 +164,30 @@ fn parents_in(
                     }
                 }
                 let mut empty = Vec::with_capacity(e.elided.len());
-                for (_, template) in e.elided.iter() {
+                for (_, template) in e.elided.iter().filter(|(i, _)| place.observed(*i)) {
                     match template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>() {
                         Ok(a) => empty.push(a),
                         Err(err) => return Stop::fail(err),
                     }
                 }
-                match earlier_branch_holds(&eval, env, e, &args) {
+                match earlier_branch_holds(&eval, env, e, &args, place.pending_after.is_some()) {
                     Ok(true) => {}
                     Ok(false) => {
                         let parent = Parent { args, empty: empty.into() };
-                        if !out.contains(&parent) {
+                        if place.pending_after.is_some() {
+                            // Unfinished: one parent, with the arguments the satisfiers do not
+                            // agree on unknown; once every argument the children leave open is
+                            // unknown, further satisfiers change nothing.
+                            let Some(merged) = out.first_mut() else {
+                                out.push(parent);
+                                return ControlFlow::Continue(());
+                            };
+                            merge(merged, &parent);
+                            if merged.args.iter().zip(m.fixed).all(|(a, f)| *f || a.is_none()) {
+                                merged.empty.iter_mut().flat_map(|a| a.iter_mut()).for_each(|a| *a = None);
+                                return ControlFlow::Break(Stop::Done);
+                            }
+                        } else if !out.contains(&parent) {
                             out.push(parent);
                         }
                     }
@@ -169,6 +204,17 @@ fn parents_in(
     }
 }
 
+/// Leaves unknown the arguments of `merged` that `other` gives another value.
+fn merge(merged: &mut Parent, other: &Parent) {
+    let args = merged.args.iter_mut().zip(other.args.iter());
+    let empty = merged.empty.iter_mut().zip(other.empty.iter()).flat_map(|(a, b)| a.iter_mut().zip(b.iter()));
+    for (a, b) in args.chain(empty) {
+        if a != b {
+            *a = None;
+        }
+    }
+}
+
 /// SHOP's if-then-else: the branch applies only if no earlier branch's precondition holds
 /// for the same (ground) task.
 fn earlier_branch_holds(
@@ -176,6 +222,7 @@ fn earlier_branch_holds(
     env: &mut Env,
     e: &CauseEntry,
     args: &[Option<Value>],
+    unfinished: bool,
 ) -> Result<bool, EvalError> {
     if e.branch == 0 {
         return Ok(false);
@@ -196,6 +243,11 @@ fn earlier_branch_holds(
     }
     if head_ok && result.is_ok() {
         for earlier in &method.branches[..e.branch] {
+            // Whether it holds may depend on a parameter not known yet (an unfinished parent):
+            // then it does not rule this branch out.
+            if unfinished && crate::logic::mentions_unbound(env, &earlier.pre, base, &method.head) {
+                continue;
+            }
             match eval.holds(env, &earlier.pre, base) {
                 Ok(true) => {
                     result = Ok(true);
@@ -220,6 +272,9 @@ struct Slots<'a> {
     child_starts: &'a [usize],
     k: usize,
     from: usize,
+    /// For an unfinished parent, its head: an elided child that needs a head parameter only
+    /// later subtasks fix cannot be checked yet, and is taken to be empty.
+    head: Option<&'a [Term]>,
 }
 
 /// Which elided children are checked before the precondition, and which after. Top down, a
@@ -234,10 +289,11 @@ fn elided_order(
     method: &crate::ir::Method,
     e: &CauseEntry,
     base: usize,
+    place: &Place<'_>,
 ) -> (SmallVec<[usize; 2]>, SmallVec<[usize; 2]>) {
     let in_head = |v: &crate::ir::VarId| method.head.iter().any(|h| matches!(h, Term::Var(x) if x == v));
     let known = |t: &Term| eval.try_value(env, t, base).is_ok_and(|v| v.is_some());
-    (0..e.elided.len()).partition(|&i| {
+    (0..e.elided.len()).filter(|&i| place.observed(e.elided[i].0)).partition(|&i| {
         let args = &e.elided[i].1.args;
         let fixes = args.iter().any(|t| matches!(t, Term::Var(v) if in_head(v)) && !known(t));
         fixes && args.iter().all(|t| known(t) || matches!(t, Term::Var(v) if in_head(v)))
@@ -259,6 +315,13 @@ fn elided(
 ) -> Flow {
     let Some(&index) = which.get(i) else { return done(env) };
     let (at, template) = &e.elided[index];
+    let open = |t: &Term| {
+        matches!(t, Term::Var(v) if env.value(base + v.0 as usize).is_none()
+        && slots.head.is_some_and(|h| h.iter().any(|x| matches!(x, Term::Var(y) if y == v))))
+    };
+    if template.args.iter().any(open) {
+        return elided(cx, env, e, slots, which, base, i + 1, done);
+    }
     let place = slots.child_starts.get(*at).copied().unwrap_or(slots.k);
     let positions = [slots.from, place];
     let earliest = usize::from(slots.from >= place);

@@ -22,7 +22,13 @@ use crate::tree::Intention;
 
 /// Builds the table of a partially ordered domain. `bound` is `--max-interleave`: at most that
 /// many other observations between a node's first and last leaf.
-pub fn build(cx: &Cx<'_>, po: &Interleaving, budget: Budget, bound: Option<usize>) -> (Table, Option<Interrupted>) {
+pub fn build(
+    cx: &Cx<'_>,
+    po: &Interleaving,
+    budget: Budget,
+    bound: Option<usize>,
+    prefix: bool,
+) -> (Table, Option<Interrupted>) {
     let n = cx.obs.len();
     let mut builder = Builder {
         cx,
@@ -39,6 +45,7 @@ pub fn build(cx: &Cx<'_>, po: &Interleaving, budget: Budget, bound: Option<usize
         at: FxHashMap::default(),
         ticks: 0,
         j: 0,
+        prefix,
     };
     let interrupted = builder.run().err();
     let mut table = builder.table;
@@ -68,6 +75,8 @@ struct Builder<'a, 'c> {
     at: FxHashMap<(u32, TaskId), SmallVec<[NodeId; 4]>>,
     ticks: u32,
     j: usize,
+    /// Whether to add the unfinished nodes (their children contiguous: see `prefix`).
+    prefix: bool,
 }
 
 impl Builder<'_, '_> {
@@ -80,7 +89,7 @@ impl Builder<'_, '_> {
             self.current.clear();
             let w = &cx.obs.actions[j];
             let intention = Intention { task: w.task, args: w.args.iter().cloned().map(Some).collect() };
-            let leaf = table::insert(&mut self.table, intention, j as u32, j as u32 + 1, None, None);
+            let leaf = table::insert(&mut self.table, intention, (j as u32, j as u32 + 1), None, None, false);
             self.current.push(leaf);
             let mut i = 0;
             while i < self.current.len() {
@@ -97,6 +106,12 @@ impl Builder<'_, '_> {
             }
             for id in self.table.starting_at(j) {
                 self.at.entry((j as u32, self.table.node(id).intention.task)).or_default().push(id);
+            }
+            if self.prefix {
+                let (cx, po) = (self.cx, self.po);
+                let reductions = |entry: u32, j: usize| reductions(cx, po, entry, j);
+                let max = self.budget.max_nodes;
+                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, &reductions, max)?;
             }
         }
         Ok(())
@@ -200,8 +215,8 @@ impl Builder<'_, '_> {
             }
         }
         self.found.clear();
-        let reductions = self.reductions(entry, j);
-        let place = Place { j, k, reductions: &reductions };
+        let reductions = reductions(cx, self.po, entry, j);
+        let place = Place { j, k, reductions: &reductions, pending_after: None };
         derive::parents(cx, &self.table, &mut self.env, entry, children, place, &mut self.found)
             .map_err(Interrupted::Eval)?;
         if self.found.is_empty() {
@@ -219,8 +234,9 @@ impl Builder<'_, '_> {
         for found in self.found.drain(..) {
             let intention = Intention { task: parent, args: found.args };
             let before = table.nodes.len();
-            let derivation = Derivation { entry, children: table::Children::from_slice(children), empty: found.empty };
-            let id = table::insert(table, intention, j as u32, k as u32, leaves.clone(), Some(derivation));
+            let children = table::Children::from_slice(children);
+            let derivation = Derivation { entry, children, empty: found.empty };
+            let id = table::insert(table, intention, (j as u32, k as u32), leaves.clone(), Some(derivation), false);
             if table.nodes.len() > before {
                 self.current.push(id);
                 if table.nodes.len() > self.budget.max_nodes {
@@ -229,22 +245,6 @@ impl Builder<'_, '_> {
             }
         }
         Ok(())
-    }
-
-    /// The states a parent by this entry with its first leaf at `j` may have been reduced in:
-    /// the actions just before `j` may belong to tasks that interleave with it (done after its
-    /// reduction, before its first action), back to the first that cannot.
-    fn reductions(&self, entry: u32, j: usize) -> SmallVec<[usize; 4]> {
-        let (cx, po) = (self.cx, self.po);
-        let parent = cx.causes.entries[entry as usize].parent;
-        let mut at: SmallVec<[usize; 4]> = SmallVec::new();
-        at.push(j);
-        let mut from = j;
-        while from > 0 && po.may_fill(parent, cx.obs.actions[from - 1].task) {
-            from -= 1;
-            at.push(from);
-        }
-        at
     }
 
     /// The chosen children's leaves from `j` to `k`, one bit each from `j`.
@@ -257,4 +257,19 @@ impl Builder<'_, '_> {
         }
         bits.into()
     }
+}
+
+/// The states a parent by this entry with its first leaf at `j` may have been reduced in: the
+/// actions just before `j` may belong to tasks that interleave with it (done after its
+/// reduction, before its first action), back to the first that cannot.
+fn reductions(cx: &Cx<'_>, po: &Interleaving, entry: u32, j: usize) -> SmallVec<[usize; 4]> {
+    let parent = cx.causes.entries[entry as usize].parent;
+    let mut at: SmallVec<[usize; 4]> = SmallVec::new();
+    at.push(j);
+    let mut from = j;
+    while from > 0 && po.may_fill(parent, cx.obs.actions[from - 1].task) {
+        from -= 1;
+        at.push(from);
+    }
+    at
 }

@@ -4,12 +4,15 @@
 //! Phase 1 (`table`) finds every singleton sub-cover of every span; phase 2 (`covers`) turns
 //! the table into a graph whose paths are the top-level covers, counted without enumerating.
 
+pub mod complete;
 pub mod count;
 pub mod covers;
 mod derive;
 mod empty;
 mod interleave;
 pub mod observations;
+mod prefix;
+pub mod probability;
 pub mod smile;
 pub mod table;
 pub mod tree;
@@ -23,6 +26,7 @@ pub use crate::tree::Tree;
 pub use count::Count;
 pub use covers::{CoverIter, Graph, Objective};
 pub use observations::{ObservationError, Observations};
+pub use probability::Model;
 pub use table::{Intention, Node, NodeId, Table};
 pub use tree::tree;
 
@@ -52,6 +56,8 @@ pub enum Parsimony {
     MaxForestSize,
     /// Fewest distinct parameters among the roots' arguments.
     MinParameters,
+    /// Highest probability under the method-choice model (`--priors`; uniform without).
+    MostProbable,
 }
 
 impl Parsimony {
@@ -63,7 +69,7 @@ impl Parsimony {
             Parsimony::MinimaxDepth => Some(Objective::MinimaxDepth),
             Parsimony::MinForestSize => Some(Objective::ForestSizeMin),
             Parsimony::MaxForestSize => Some(Objective::ForestSizeMax),
-            Parsimony::TopLevel | Parsimony::Irredundancy | Parsimony::MinParameters => None,
+            Parsimony::TopLevel | Parsimony::Irredundancy | Parsimony::MinParameters | Parsimony::MostProbable => None,
         }
     }
 }
@@ -97,6 +103,11 @@ pub struct Options {
     /// In a partially ordered domain, at most this many other observations between a node's
     /// first and last leaf (`Some(0)`: no covering tree interleaves); `None`: no bound.
     pub max_interleave: Option<usize>,
+    /// Prefix covers: the last root may be unfinished (`explain --prefix`).
+    pub prefix: bool,
+    /// With `prefix`, search completions only of the last roots of minimum-cardinality
+    /// covers (all recognition needs); other unfinished roots count as completable.
+    pub complete_last_roots_only: bool,
 }
 
 impl Default for Options {
@@ -107,6 +118,8 @@ impl Default for Options {
             timeout: None,
             max_nodes: 20_000_000,
             max_interleave: None,
+            prefix: false,
+            complete_last_roots_only: false,
         }
     }
 }
@@ -180,6 +193,17 @@ pub fn explain(
     obs: &Observations,
     options: &Options,
 ) -> Result<Explanation, ExplainError> {
+    explain_with(domain, causes, obs, options, None)
+}
+
+/// [`explain`], with a method-choice model for `Parsimony::MostProbable` (uniform if none).
+pub fn explain_with(
+    domain: &Domain,
+    causes: &Causes,
+    obs: &Observations,
+    options: &Options,
+    model: Option<&Model>,
+) -> Result<Explanation, ExplainError> {
     let started = Instant::now();
     let deadline = Deadline::after(started, options.timeout);
     let cx = table::Cx { domain, causes, obs };
@@ -207,10 +231,18 @@ pub fn explain(
     let budget = table::Budget { deadline, max_nodes: options.max_nodes };
     // A totally ordered domain has no interleaved covering tree: its table is built by spans.
     let (table, why) = match &causes.interleaving {
-        Some(po) => interleave::build(&cx, po, budget, options.max_interleave),
-        None => table::build(&cx, budget),
+        Some(po) => interleave::build(&cx, po, budget, options.max_interleave, options.prefix),
+        None => table::build(&cx, budget, options.prefix),
     };
     explanation.table = table;
+    let objects = std::cell::OnceCell::new();
+    let why = match why {
+        None if options.prefix && !options.complete_last_roots_only => {
+            let all: Vec<NodeId> = (0..explanation.table.nodes.len() as NodeId).collect();
+            completions(&cx, &mut explanation.table, &all, &objects, deadline).err()
+        }
+        why => why,
+    };
     // Checked between the phases too: a small input never reaches a phase's own checks.
     let why = why.or_else(|| deadline.passed().then_some(table::Interrupted::TimedOut));
     if let Some(why) = why {
@@ -218,7 +250,12 @@ pub fn explain(
         explanation.elapsed = started.elapsed();
         return Ok(explanation);
     }
-    match covers::build(&cx, &explanation.table, deadline) {
+    let built = if options.prefix && options.complete_last_roots_only {
+        completed_graph(&cx, &mut explanation.table, &objects, deadline)
+    } else {
+        covers::build(&cx, &explanation.table, deadline)
+    };
+    match built {
         Ok(g) => explanation.graph = Some(g),
         Err(why) => {
             interrupted(&mut explanation, why)?;
@@ -241,6 +278,21 @@ pub fn explain(
         (Parsimony::TopLevel, _) => {
             let truncated = top_level.exceeds(limit);
             (graph.covers(table, None).take(limit).collect(), Some(top_level), truncated)
+        }
+        (Parsimony::MostProbable, _) => {
+            let uniform;
+            let model = match model {
+                Some(m) => m,
+                None => {
+                    uniform = Model::uniform(domain);
+                    &uniform
+                }
+            };
+            let inside = probability::inside(table, causes, model);
+            let weight = |id: NodeId| model.root_weight(table, &inside, id);
+            let (_, n, covers) = graph.heaviest(&weight, limit).unwrap_or((0.0, Count::ZERO, Vec::new()));
+            let truncated = n.exceeds(limit);
+            (covers, Some(n), truncated)
         }
         (_, Some(o)) => {
             let n = graph.optimum(o).map_or(Count::ZERO, |(_, c)| c);
@@ -265,6 +317,54 @@ pub fn explain(
     }
     explanation.elapsed = started.elapsed();
     Ok(explanation)
+}
+
+/// Searches a completion of each of these nodes that is unfinished, not yet checked, and may
+/// be a root (the only observed child of an unfinished parent never is). Whether one was found
+/// impossible.
+fn completions(
+    cx: &table::Cx<'_>,
+    table: &mut Table,
+    nodes: &[NodeId],
+    objects: &std::cell::OnceCell<Vec<crate::ir::Value>>,
+    deadline: Deadline,
+) -> Result<bool, table::Interrupted> {
+    let last = &cx.obs.states[cx.obs.len()];
+    let mut impossible = false;
+    for &id in nodes {
+        if !table.node(id).unfinished || table.has_cause(&[id]) || table.completions.contains_key(&id) {
+            continue;
+        }
+        let objects = objects.get_or_init(|| complete::objects(cx.domain, last));
+        let found = complete::complete(cx.domain, cx.causes, table, &cx.obs.states, objects, id, deadline);
+        let found = found.map_err(table::Interrupted::Eval)?;
+        impossible |= found == complete::Completion::Impossible;
+        table.completions.insert(id, found);
+    }
+    Ok(impossible)
+}
+
+/// The state graph once the last roots of its minimum-cardinality covers are known to be
+/// completable: a last root that cannot be completed is no root, and the graph is built again
+/// without it until every last root has been checked.
+fn completed_graph(
+    cx: &table::Cx<'_>,
+    table: &mut Table,
+    objects: &std::cell::OnceCell<Vec<crate::ir::Value>>,
+    deadline: Deadline,
+) -> Result<Graph, table::Interrupted> {
+    let mut deadline = deadline;
+    loop {
+        let graph = covers::build(cx, table, deadline)?;
+        // The searches may use up the time; the graph without the nodes they ruled out is
+        // still built (a search the deadline stopped says so in its completion).
+        deadline = Deadline::NONE;
+        let last: Vec<NodeId> =
+            graph.last_roots(table, Some(Objective::Cardinality), &|_| 1.0).into_iter().map(|(id, _)| id).collect();
+        if !completions(cx, table, &last, objects, deadline)? {
+            return Ok(graph);
+        }
+    }
 }
 
 /// Covers no other cover of which is a subsequence (roots compared by intention and start,

@@ -41,6 +41,9 @@ pub struct Node {
     pub derivations: SmallVec<[Derivation; 1]>,
     /// Tree statistics for the parsimony criteria.
     pub stats: Stats,
+    /// Whether it is unfinished (`explain --prefix`): it covers the observations from `start`
+    /// to the last, and some of its subtasks are not observed yet.
+    pub unfinished: bool,
 }
 
 /// One way a node causes its span: a CAUSES entry and the child nodes it matched.
@@ -50,7 +53,9 @@ pub struct Derivation {
     pub entry: u32,
     /// The children, in order (at most M, usually few enough to stay inline).
     pub children: Children,
-    /// Arguments of the entry's elided (empty) children, in the entry's order.
+    /// Arguments of the entry's elided (empty) children, in the entry's order; for an
+    /// unfinished node, of those before its last observed child (its subtasks after
+    /// `children` in the entry's order are still to be done).
     pub empty: Box<[Args]>,
 }
 
@@ -128,6 +133,8 @@ pub struct Table {
     pub(super) caused: FxHashSet<Children>,
     /// Whether `--max-interleave` left out some combination of nodes the domain allows.
     pub interleave_cut: bool,
+    /// With `--prefix`, whether each unfinished node that may be a root can be completed.
+    pub completions: FxHashMap<NodeId, super::complete::Completion>,
 }
 
 impl Table {
@@ -141,6 +148,7 @@ impl Table {
             index: FxHashMap::with_capacity_and_hasher(room, Default::default()),
             caused: FxHashSet::with_capacity_and_hasher(room, Default::default()),
             interleave_cut: false,
+            completions: FxHashMap::default(),
         }
     }
 
@@ -149,7 +157,7 @@ impl Table {
         let ids = self.index.get(&(intention.task, start, end))?;
         ids.iter().copied().find(|&id| {
             let node = &self.nodes[id as usize];
-            node.leaves.is_none() && node.intention == *intention
+            node.leaves.is_none() && !node.unfinished && node.intention == *intention
         })
     }
 
@@ -171,6 +179,11 @@ impl Table {
     /// Whether this sequence of nodes is the child sequence of some derivation.
     pub fn has_cause(&self, children: &[NodeId]) -> bool {
         self.caused.contains(children)
+    }
+
+    /// Whether a node may be a root: not an unfinished one known to have no completion.
+    pub fn may_be_root(&self, id: NodeId) -> bool {
+        !matches!(self.completions.get(&id), Some(super::complete::Completion::Impossible))
     }
 }
 
@@ -204,8 +217,9 @@ pub struct Cx<'a> {
     pub obs: &'a Observations,
 }
 
-/// Builds the table; when interrupted, also says why (the table then holds what was found).
-pub fn build(cx: &Cx<'_>, budget: Budget) -> (Table, Option<Interrupted>) {
+/// Builds the table, with the unfinished nodes too when `prefix`; when interrupted, also says
+/// why (the table then holds what was found).
+pub fn build(cx: &Cx<'_>, budget: Budget, prefix: bool) -> (Table, Option<Interrupted>) {
     let n = cx.obs.len();
     // Tables of the bundled domains hold a few nodes per observation: start with room for
     // that instead of growing from nothing.
@@ -222,6 +236,7 @@ pub fn build(cx: &Cx<'_>, budget: Budget) -> (Table, Option<Interrupted>) {
         ticks: 0,
         j: 0,
         k: 0,
+        prefix,
     };
     let interrupted = builder.run().err();
     let mut table = builder.table;
@@ -247,6 +262,8 @@ struct Builder<'a, 'c> {
     ticks: u32,
     j: usize,
     k: usize,
+    /// Whether to add the unfinished nodes.
+    prefix: bool,
 }
 
 impl Builder<'_, '_> {
@@ -261,7 +278,7 @@ impl Builder<'_, '_> {
                 if k == j + 1 {
                     let w = &cx.obs.actions[j];
                     let intention = Intention { task: w.task, args: w.args.iter().cloned().map(Some).collect() };
-                    let id = insert(&mut self.table, intention, j as u32, k as u32, None, None);
+                    let id = insert(&mut self.table, intention, (j as u32, k as u32), None, None, false);
                     self.current.push(id);
                 }
                 // Combinations of two or more children, all from complete shorter spans.
@@ -277,6 +294,11 @@ impl Builder<'_, '_> {
                         self.derive(entry, &[child])?;
                     }
                 }
+            }
+            if self.prefix {
+                let reduced_at_first_leaf = |_: u32, j: usize| SmallVec::from_slice(&[j]);
+                let max = self.budget.max_nodes;
+                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, &reduced_at_first_leaf, max)?;
             }
         }
         Ok(())
@@ -308,8 +330,9 @@ impl Builder<'_, '_> {
         for child in self.table.starting_at(p) {
             let node = self.table.node(child);
             let end = node.end as usize;
-            // A single child spanning the whole span is a unary cause, closed over separately.
-            if end > k || (p == j && end == k) {
+            // A single child spanning the whole span is a unary cause, closed over separately;
+            // an unfinished node is no child of a complete one.
+            if end > k || (p == j && end == k) || node.unfinished {
                 continue;
             }
             let Some(next) = cx.causes.step(prefix, node.intention.task) else { continue };
@@ -325,7 +348,7 @@ impl Builder<'_, '_> {
     fn derive(&mut self, entry: u32, children: &[NodeId]) -> Result<(), Interrupted> {
         let (cx, j, k) = (self.cx, self.j, self.k);
         self.found.clear();
-        let place = Place { j, k, reductions: &[j] };
+        let place = Place { j, k, reductions: &[j], pending_after: None };
         parents(cx, &self.table, &mut self.env, entry, children, place, &mut self.found).map_err(Interrupted::Eval)?;
         let parent = cx.causes.entries[entry as usize].parent;
         let table = &mut self.table;
@@ -336,7 +359,7 @@ impl Builder<'_, '_> {
             let intention = Intention { task: parent, args: found.args };
             let before = table.nodes.len();
             let derivation = Derivation { entry, children: Children::from_slice(children), empty: found.empty };
-            let id = insert(table, intention, j as u32, k as u32, None, Some(derivation));
+            let id = insert(table, intention, (j as u32, k as u32), None, Some(derivation), false);
             if table.nodes.len() > before {
                 self.current.push(id);
                 if table.nodes.len() > self.budget.max_nodes {
@@ -348,25 +371,26 @@ impl Builder<'_, '_> {
     }
 }
 
-/// The node of an intention over these leaves (`None`: all of `[start, end)`), added if new,
-/// with the derivation added to it if new.
+/// The node of an intention over these leaves (`None`: all of `[start, end)`), finished or
+/// not, added if new, with the derivation added to it if new.
 pub(super) fn insert(
     table: &mut Table,
     intention: Intention,
-    start: u32,
-    end: u32,
+    (start, end): (u32, u32),
     leaves: Option<Box<[u64]>>,
     derivation: Option<Derivation>,
+    unfinished: bool,
 ) -> NodeId {
     // One lookup: the node's slot in the index, then a comparison with the few nodes there.
     let ids = table.index.entry((intention.task, start, end)).or_default();
-    let same = |n: &Node| n.intention == intention && n.leaves == leaves;
+    let same = |n: &Node| n.intention == intention && n.leaves == leaves && n.unfinished == unfinished;
     let id = match ids.iter().copied().find(|&id| same(&table.nodes[id as usize])) {
         Some(id) => id,
         None => {
             let id = table.nodes.len() as NodeId;
             ids.push(id);
-            let node = Node { intention, start, end, leaves, derivations: SmallVec::new(), stats: Stats::LEAF };
+            let derivations = SmallVec::new();
+            let node = Node { intention, start, end, leaves, derivations, stats: Stats::LEAF, unfinished };
             table.nodes.push(node);
             // Only the span being completed gains nodes: its start's run grows at the end.
             debug_assert_eq!(table.by_start[start as usize].end, id);

@@ -43,7 +43,9 @@ fn subtree_at(
     let mut empties = known;
     for i in 0..=d.children.len() {
         let at = d.children.get(i).map_or(n.end, |&c| table.node(c).start);
-        while elided.next_if(|(before, _)| *before == i).is_some() {
+        // An unfinished node's elided children after its last observed one are still to do.
+        let observed = !n.unfinished || i < d.children.len();
+        while observed && elided.next_if(|(before, _)| *before == i).is_some() {
             let child = empties.next().expect("one intention per elided child");
             children.push(empty_tree(domain, &causes.nullable, &obs.states, child, at));
         }

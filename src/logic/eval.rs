@@ -74,17 +74,34 @@ pub struct Evaluator<'a> {
     /// The state.
     pub state: &'a State,
     order: SatisfierOrder,
+    /// A clause frame and its head: a negation over a head parameter still unbound there
+    /// holds (see [`Evaluator::open_head`]).
+    open: Option<(usize, &'a [Term])>,
 }
 
 impl<'a> Evaluator<'a> {
     /// An evaluator for a state, trying satisfiers in the domain's own order.
     pub fn new(domain: &'a Domain, state: &'a State) -> Self {
-        Evaluator { domain, state, order: SatisfierOrder::of(domain) }
+        Evaluator { domain, state, order: SatisfierOrder::of(domain), open: None }
+    }
+
+    /// The same evaluator, reading a negation that mentions a head parameter of the clause at
+    /// `base` not yet bound as holding: some value of it may make the negated condition false.
+    /// Bottom up, a task whose later subtasks are not observed yet (`explain --prefix`) has
+    /// parameters only those subtasks fix; top down they would be known, so a literal such as
+    /// `(not (atloc ?obj ?place))` must not fail merely for the lack of `?place`.
+    pub fn open_head(self, base: usize, head: &'a [Term]) -> Self {
+        Evaluator { open: Some((base, head)), ..self }
+    }
+
+    /// Whether a condition mentions a head parameter left open (see `open_head`).
+    fn mentions_open(&self, env: &Env, cond: &Cond, base: usize) -> bool {
+        self.open.is_some_and(|(open_base, head)| base == open_base && mentions_unbound(env, cond, base, head))
     }
 
     /// An evaluator for a state, trying satisfiers in `order`.
     pub fn in_order(domain: &'a Domain, state: &'a State, order: SatisfierOrder) -> Self {
-        Evaluator { domain, state, order }
+        Evaluator { domain, state, order, open: None }
     }
 
     /// Calls `k` once per solution of `cond`, with the frame at `base` bound accordingly.
@@ -232,6 +249,9 @@ impl<'a> Evaluator<'a> {
                     && let Some(same) = self.known_equal(env, a, b, base)
                 {
                     return if same { ControlFlow::Continue(()) } else { k(env) };
+                }
+                if self.mentions_open(env, inner, base) {
+                    return k(env);
                 }
                 let mark = env.mark();
                 let flow = self.cond(env, inner, base, depth, &mut |_| ControlFlow::Break(Stop::Done));
@@ -473,4 +493,25 @@ fn term_span(term: &Term) -> crate::source::Span {
 
 fn render(args: &[Value]) -> String {
     args.iter().map(Value::to_string).collect::<Vec<_>>().join(" ")
+}
+
+/// Whether a condition of the clause at `base` mentions one of its head parameters (`head`)
+/// that is not bound.
+pub fn mentions_unbound(env: &Env, cond: &Cond, base: usize, head: &[Term]) -> bool {
+    let open = |t: &Term| match t {
+        Term::Var(v) => {
+            env.value(base + v.0 as usize).is_none() && head.iter().any(|h| matches!(h, Term::Var(x) if x == v))
+        }
+        _ => false,
+    };
+    match cond {
+        Cond::And(items) | Cond::Or(items) => items.iter().any(|c| mentions_unbound(env, c, base, head)),
+        Cond::Not(inner) => mentions_unbound(env, inner, base, head),
+        Cond::Forall(a, b) => mentions_unbound(env, a, base, head) || mentions_unbound(env, b, base, head),
+        Cond::Atom(a) => a.args.iter().any(open),
+        Cond::Equal(a, b) => open(a) || open(b),
+        Cond::Assign(_, t, _) => open(t),
+        Cond::Test(call) => call.args.iter().any(open),
+        Cond::Bound(_) => false,
+    }
 }

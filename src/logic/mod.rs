@@ -7,7 +7,7 @@ mod operator;
 mod state;
 
 pub use env::{Env, Mark};
-pub use eval::{Evaluator, Flow, MAX_AXIOM_DEPTH, SatisfierOrder, Stop};
+pub use eval::{Evaluator, Flow, MAX_AXIOM_DEPTH, SatisfierOrder, Stop, mentions_unbound};
 pub use operator::{Effects, Undo, effects, effects_in, failing_conjunct, failing_literal};
 pub use state::State;
 

@@ -3,8 +3,10 @@
 use serde::Serialize;
 use serde_json::Value as Json;
 
+use super::plan::action_json;
 use super::trees::{intention_json, intention_text, tree_dot, tree_json, tree_text};
 use crate::causes::Causes;
+use crate::explain::complete::Completion;
 use crate::explain::{Count, Explanation, NodeId, Observations, Status, Tree, tree};
 use crate::ir::Domain;
 
@@ -58,6 +60,9 @@ impl View<'_> {
             out.push_str(&format!("\ncover {}: {}\n", i + 1, roots.join(" ")));
             for &r in cover {
                 tree_text(self.domain, &self.tree(r), 1, &mut out);
+                if let Some(c) = e.table.completions.get(&r) {
+                    out.push_str(&format!("  (unfinished) {}\n", completion_text(self.domain, c)));
+                }
             }
         }
         out
@@ -90,6 +95,8 @@ impl View<'_> {
                                 start: node.start,
                                 end: node.end,
                                 tree: tree_json(self.domain, &self.tree(r)),
+                                unfinished: node.unfinished,
+                                completion: e.table.completions.get(&r).map(|c| completion_json(self.domain, c)),
                             }
                         })
                         .collect(),
@@ -150,4 +157,32 @@ struct RootJson {
     start: u32,
     end: u32,
     tree: Json,
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    unfinished: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    completion: Option<Json>,
+}
+
+/// `{"status": "found" | "impossible" | "cut-short", "actions": [[NAME, ARG…], …]}`.
+pub fn completion_json(domain: &Domain, c: &Completion) -> Json {
+    let (status, actions) = match c {
+        Completion::Found(actions) => ("found", actions.iter().map(|a| action_json(domain, a)).collect()),
+        Completion::Impossible => ("impossible", Vec::new()),
+        Completion::CutShort => ("cut-short", Vec::new()),
+    };
+    serde_json::json!({ "status": status, "actions": actions })
+}
+
+/// One line saying how an unfinished root goes on.
+fn completion_text(domain: &Domain, c: &Completion) -> String {
+    match c {
+        Completion::Found(actions) if actions.is_empty() => "completion: nothing more to do".to_string(),
+        Completion::Found(actions) => {
+            let steps: Vec<String> =
+                actions.iter().map(|a| crate::ir::print::ground(domain.tasks[a.task.index()].name, &a.args)).collect();
+            format!("completion: {}", steps.join(" "))
+        }
+        Completion::Impossible => "completion: none exists".to_string(),
+        Completion::CutShort => "completion: search cut short".to_string(),
+    }
 }

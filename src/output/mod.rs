@@ -6,5 +6,6 @@ pub mod hddl;
 pub mod imitation;
 pub mod ipc;
 pub mod plan;
+pub mod recognition;
 pub mod tables;
 pub mod trees;

@@ -1,0 +1,486 @@
+//! Completing unfinished nodes: whether the subtasks an unfinished covering tree has not yet
+//! done can be done from the state after the last observation, and one plan that does them.
+//!
+//! The subtasks left are those after the observed children along the tree's right edge,
+//! deepest first, with the bindings the observations gave each method's variables; a
+//! parameter nothing has fixed yet (one only a later subtask determines) stays a variable,
+//! shared by every subtask that uses it, and the search binds it. The search is SHOP's ordered
+//! task decomposition (methods in declaration order, the first branch whose precondition holds,
+//! each network's subtasks in their written order), depth first, bounded in steps and depth.
+
+use std::ops::ControlFlow;
+
+use super::table::{Derivation, NodeId, Table};
+use crate::causes::{CauseEntry, Causes};
+use crate::deadline::Deadline;
+use crate::ir::{Domain, GroundTask, TaskKind, TaskTemplate, Term, Value};
+use crate::logic::{Env, EvalError, Evaluator, Flow, State, Stop, effects_in};
+
+/// Steps (actions tried and reductions) the completion searches of one node may take.
+pub const MAX_STEPS: u64 = 2_000;
+/// Reductions nested deeper than this are not followed.
+pub const MAX_DEPTH: usize = 256;
+
+/// Whether and how an unfinished node's remaining subtasks can be done.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Completion {
+    /// These actions, from the state after the last observation, do them.
+    Found(Vec<GroundTask>),
+    /// No completion exists: the search was exhaustive.
+    Impossible,
+    /// The search stopped (time, steps or depth) before finding one.
+    CutShort,
+}
+
+/// Searches a completion of an unfinished node, trying the partial trees it stands for in
+/// turn until one can be completed. `states` are the observations' states; `objects` the
+/// values a parameter nothing has fixed may take (those of the last state's facts).
+pub fn complete(
+    domain: &Domain,
+    causes: &Causes,
+    table: &Table,
+    states: &[State],
+    objects: &[Value],
+    node: NodeId,
+    deadline: Deadline,
+) -> Result<Completion, EvalError> {
+    let mut search = Search {
+        domain,
+        deadline,
+        objects,
+        steps: 0,
+        cut: false,
+        stopped: false,
+        actions: Vec::new(),
+        checks: Vec::new(),
+        path: Vec::new(),
+    };
+    let last = states.last().expect("a state after the last observation");
+    let mut state = last.clone();
+    let mut found = None;
+    let mut error = None;
+    let cx = Spine { causes, table, states };
+    spines(table, node, &mut Vec::new(), &mut |spine| {
+        match search.spine(&cx, &mut state, spine) {
+            Ok(true) => found = Some(search.actions.clone()),
+            Ok(false) => {}
+            Err(e) => error = Some(e),
+        }
+        found.is_some() || error.is_some() || search.stopped
+    });
+    if let Some(e) = error {
+        return Err(e);
+    }
+    Ok(match found {
+        Some(actions) => Completion::Found(actions),
+        None if search.cut => Completion::CutShort,
+        None => Completion::Impossible,
+    })
+}
+
+/// What the partial trees of a spine are read from.
+struct Spine<'d> {
+    causes: &'d Causes,
+    table: &'d Table,
+    states: &'d [State],
+}
+
+/// One level of a spine: an unfinished node and the derivation followed.
+type Level<'t> = (NodeId, &'t Derivation);
+
+/// A precondition to check again once every parameter is bound: the condition, its frame, the
+/// state it was reduced in.
+type Check<'d> = (&'d crate::ir::Cond, usize, &'d State);
+
+/// The distinct values in a state's facts, in a fixed order.
+pub fn objects(domain: &Domain, state: &State) -> Vec<Value> {
+    let mut seen = rustc_hash::FxHashSet::default();
+    let mut out = Vec::new();
+    for fact in state.facts(domain) {
+        for v in fact.args.iter() {
+            if seen.insert(v.clone()) {
+                out.push(v.clone());
+            }
+        }
+    }
+    out
+}
+
+/// Calls `f` on each chain of unfinished derivations from `node` down its right edge (root
+/// first) until it returns true.
+fn spines<'t>(
+    table: &'t Table,
+    node: NodeId,
+    spine: &mut Vec<Level<'t>>,
+    f: &mut dyn FnMut(&[Level<'t>]) -> bool,
+) -> bool {
+    crate::stack::deep(|| {
+        for d in table.node(node).derivations.iter() {
+            let last = *d.children.last().expect("an unfinished node observes a child");
+            // A chain of single-child derivations may lead back to a node: no tree repeats one.
+            if spine.iter().any(|&(n, _)| n == last) {
+                continue;
+            }
+            spine.push((node, d));
+            let stop = if table.node(last).unfinished { spines(table, last, spine, f) } else { f(spine) };
+            spine.pop();
+            if stop {
+                return true;
+            }
+        }
+        false
+    })
+}
+
+/// The subtasks of an entry after its first `i` kept children, in the entry's order.
+fn pending(e: &CauseEntry, i: usize) -> impl Iterator<Item = &TaskTemplate> {
+    (i..=e.children.len()).flat_map(move |a| {
+        let elided = e.elided.iter().filter(move |(at, _)| *at == a).map(|(_, t)| t);
+        elided.chain(e.children.get(a))
+    })
+}
+
+struct Search<'d> {
+    domain: &'d Domain,
+    deadline: Deadline,
+    objects: &'d [Value],
+    steps: u64,
+    /// Some part of the search was not explored.
+    cut: bool,
+    /// The budget ran out: nothing more is explored.
+    stopped: bool,
+    actions: Vec<GroundTask>,
+    /// The spine's preconditions, satisfied with parameters open, to check at the end.
+    checks: Vec<Check<'d>>,
+    /// The compound tasks being reduced, ground, with the state they were reduced in: one
+    /// that recurs unchanged below itself is a loop, and pruning it loses no completion.
+    /// (`None` for one not ground when reduced).
+    path: Vec<Option<(GroundTask, u64)>>,
+}
+
+/// A task still to do: its template, the frame its variables are in, its depth in the tree.
+type Task<'d> = (&'d TaskTemplate, usize, usize);
+
+/// What comes next: a task, or the end of the subtasks of the innermost task being reduced.
+#[derive(Clone, Copy)]
+enum Todo<'d> {
+    Task(Task<'d>),
+    Leave,
+}
+
+impl<'d> Search<'d> {
+    fn exhausted(&mut self) -> bool {
+        if self.steps >= MAX_STEPS || self.deadline.passed() {
+            (self.cut, self.stopped) = (true, true);
+        }
+        self.stopped
+    }
+
+    /// Whether the subtasks a chain of partial derivations leaves can be done; the plan is
+    /// then in `actions`. Each level is reduced again top down: its method's head and observed
+    /// children bound as observed, its precondition satisfied in the state it was reduced in.
+    fn spine(&mut self, cx: &Spine<'d>, state: &mut State, spine: &[Level<'d>]) -> Result<bool, EvalError> {
+        self.steps += 1;
+        if self.exhausted() {
+            return Ok(false);
+        }
+        let domain = self.domain;
+        let eval = Evaluator::new(domain, state);
+        let mut env = Env::new();
+        let mut bases = Vec::with_capacity(spine.len());
+        let mut parent: Option<(&CauseEntry, usize, usize)> = None;
+        for &(id, d) in spine {
+            let e = &cx.causes.entries[d.entry as usize];
+            let method = &domain.methods[e.method.index()];
+            let base = env.push_frame(method.vars.len());
+            let known = method.head.iter().zip(cx.table.node(id).intention.args.iter());
+            let children = e
+                .children
+                .iter()
+                .zip(d.children.iter())
+                .flat_map(|(t, &c)| t.args.iter().zip(cx.table.node(c).intention.args.iter()));
+            for (t, a) in known.chain(children) {
+                // Hook-computed arguments are the precondition's to check.
+                if let (Some(v), false) = (a, matches!(t, Term::Call(_)))
+                    && !eval.unify_with(&mut env, t, base, v)?
+                {
+                    return Ok(false);
+                }
+            }
+            // The child's head is its parent's subtask: unknown arguments on both sides are one.
+            if let Some((pe, pbase, i)) = parent {
+                for (h, t) in method.head.iter().zip(pe.children[i - 1].args.iter()) {
+                    if !eval.unify(&mut env, h, base, t, pbase)? {
+                        return Ok(false);
+                    }
+                }
+            }
+            bases.push(base);
+            parent = Some((e, base, d.children.len()));
+        }
+        self.reduced(cx, state, &mut env, spine, &bases, 0)
+    }
+
+    /// Satisfies the preconditions of the levels from `l` on, each in the state before its
+    /// first observed action, then searches the subtasks left.
+    fn reduced(
+        &mut self,
+        cx: &Spine<'d>,
+        state: &mut State,
+        env: &mut Env,
+        spine: &[Level<'d>],
+        bases: &[usize],
+        l: usize,
+    ) -> Result<bool, EvalError> {
+        let Some(&(id, d)) = spine.get(l) else { return self.remaining(cx, state, env, spine, bases) };
+        let domain = self.domain;
+        let e = &cx.causes.entries[d.entry as usize];
+        let method = &domain.methods[e.method.index()];
+        let at = &cx.states[cx.table.node(id).start as usize];
+        // A parameter only later subtasks fix is still open: see `Evaluator::open_head`.
+        let eval = Evaluator::new(domain, at).open_head(bases[l], &method.head);
+        let mut result = Ok(false);
+        let flow = eval.satisfy(env, &method.branches[e.branch].pre, bases[l], &mut |env| {
+            self.steps += 1;
+            if self.exhausted() {
+                return ControlFlow::Break(Stop::Done);
+            }
+            match self.reduced(cx, state, env, spine, bases, l + 1) {
+                Ok(false) if !self.stopped => ControlFlow::Continue(()),
+                other => {
+                    result = other;
+                    ControlFlow::Break(Stop::Done)
+                }
+            }
+        });
+        if let ControlFlow::Break(Stop::Error(e)) = flow {
+            return Err(*e);
+        }
+        result
+    }
+
+    /// Searches the subtasks the spine leaves, deepest first. A parameter nothing observed
+    /// has fixed is bound by the search (a precondition, or an action that needs it); the
+    /// levels' preconditions, satisfied while it was open, are checked again at the end.
+    fn remaining(
+        &mut self,
+        cx: &Spine<'d>,
+        state: &mut State,
+        env: &mut Env,
+        spine: &[Level<'d>],
+        bases: &[usize],
+    ) -> Result<bool, EvalError> {
+        let domain = self.domain;
+        let mut todo: Vec<Todo<'d>> = Vec::new();
+        self.checks.clear();
+        for (&(id, d), &base) in spine.iter().zip(bases) {
+            let e = &cx.causes.entries[d.entry as usize];
+            let method = &domain.methods[e.method.index()];
+            // Deepest first: a parent's subtasks go after those of its unfinished child.
+            let rest: Vec<_> = pending(e, d.children.len()).map(|t| Todo::Task((t, base, 0))).collect();
+            todo.splice(0..0, rest.into_iter().rev());
+            self.checks.push((&method.branches[e.branch].pre, base, &cx.states[cx.table.node(id).start as usize]));
+        }
+        self.actions.clear();
+        match self.solve(state, env, &mut todo) {
+            ControlFlow::Break(Stop::Error(e)) => Err(*e),
+            ControlFlow::Break(Stop::Done) => Ok(!self.stopped),
+            ControlFlow::Continue(()) => Ok(false),
+        }
+    }
+
+    /// Whether the levels' preconditions hold with the bindings the search made.
+    fn checked(&self, env: &mut Env) -> Result<bool, EvalError> {
+        for &(pre, base, at) in &self.checks {
+            if !Evaluator::new(self.domain, at).holds(env, pre, base)? {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+
+    /// Does the tasks on `todo` (the next one last), depth first; `Break(Done)` when they are
+    /// all done (the plan in `actions`) or the budget ran out (`stopped`).
+    fn solve(&mut self, state: &mut State, env: &mut Env, todo: &mut Vec<Todo<'d>>) -> Flow {
+        crate::stack::deep(|| {
+            let next = match todo.pop() {
+                None => {
+                    return match self.checked(env) {
+                        Ok(true) => ControlFlow::Break(Stop::Done),
+                        Ok(false) => ControlFlow::Continue(()),
+                        Err(e) => Stop::fail(e),
+                    };
+                }
+                Some(Todo::Leave) => {
+                    let left = self.path.pop();
+                    let flow = self.solve(state, env, todo);
+                    if let Some(left) = left {
+                        self.path.push(left);
+                    }
+                    todo.push(Todo::Leave);
+                    return flow;
+                }
+                Some(Todo::Task(t)) => t,
+            };
+            let flow = if self.exhausted() {
+                ControlFlow::Break(Stop::Done)
+            } else if next.2 > MAX_DEPTH {
+                self.cut = true;
+                ControlFlow::Continue(())
+            } else {
+                self.steps += 1;
+                match &self.domain.tasks[next.0.task.index()].kind {
+                    TaskKind::Primitive(_) => self.action(state, env, todo, next),
+                    TaskKind::Compound(methods) => self.reduce(state, env, todo, next, methods),
+                }
+            };
+            todo.push(Todo::Task(next));
+            flow
+        })
+    }
+
+    fn action(&mut self, state: &mut State, env: &mut Env, todo: &mut Vec<Todo<'d>>, task: Task<'d>) -> Flow {
+        let (t, base, _) = task;
+        // An argument nothing bound yet takes each value in turn.
+        let open = t.args.iter().find_map(|a| match a {
+            Term::Var(v) if env.value(base + v.0 as usize).is_none() => Some(env.deref(base + v.0 as usize)),
+            _ => None,
+        });
+        if let Some(cell) = open {
+            for v in self.objects {
+                self.steps += 1;
+                if self.exhausted() {
+                    return ControlFlow::Break(Stop::Done);
+                }
+                let mark = env.mark();
+                env.unify_value(cell, v);
+                let flow = self.action(state, env, todo, task);
+                if flow.is_break() {
+                    return flow;
+                }
+                env.undo(mark);
+            }
+            return ControlFlow::Continue(());
+        }
+        let domain = self.domain;
+        let TaskKind::Primitive(op) = domain.tasks[t.task.index()].kind else { unreachable!("a primitive task") };
+        let eval = Evaluator::new(domain, state);
+        let args: Result<Box<[Value]>, EvalError> = t.args.iter().map(|a| eval.value(env, a, base)).collect();
+        let args = match args {
+            Ok(a) => a,
+            Err(e) => return Stop::fail(e),
+        };
+        let effects = match effects_in(&eval, op, &args) {
+            Ok(Some(e)) => e,
+            Ok(None) => return ControlFlow::Continue(()),
+            Err(e) => return Stop::fail(e),
+        };
+        let undo = state.apply(&effects);
+        self.actions.push(GroundTask { task: t.task, args });
+        let flow = self.solve(state, env, todo);
+        if flow.is_continue() {
+            self.actions.pop();
+        }
+        state.undo(undo);
+        flow
+    }
+
+    /// Tries each method whose head matches, its first branch with a satisfier (SHOP's
+    /// if-then-else), once per satisfier.
+    fn reduce(
+        &mut self,
+        state: &mut State,
+        env: &mut Env,
+        todo: &mut Vec<Todo<'d>>,
+        (t, base, depth): Task<'d>,
+        methods: &'d [crate::ir::MethodId],
+    ) -> Flow {
+        let domain = self.domain;
+        let eval = Evaluator::new(domain, state);
+        let ground: Option<Box<[Value]>> = t.args.iter().map(|a| eval.try_value(env, a, base).ok().flatten()).collect();
+        let key = ground.map(|args| (GroundTask { task: t.task, args }, state.hash()));
+        if let Some(k) = &key
+            && self.path.iter().flatten().any(|p| p == k)
+        {
+            return ControlFlow::Continue(());
+        }
+        self.path.push(key);
+        let flow = self.methods(state, env, todo, (t, base, depth), methods);
+        self.path.pop();
+        flow
+    }
+
+    fn methods(
+        &mut self,
+        state: &mut State,
+        env: &mut Env,
+        todo: &mut Vec<Todo<'d>>,
+        (t, base, depth): Task<'d>,
+        methods: &'d [crate::ir::MethodId],
+    ) -> Flow {
+        let domain = self.domain;
+        for &m in methods {
+            let method = &domain.methods[m.index()];
+            let mark = env.mark();
+            let mbase = env.push_frame(method.vars.len());
+            let flow = self.by_method(state, env, todo, (t, base, depth), method, mbase);
+            if flow.is_break() {
+                // The bindings stay: the plan found (or the stop) is reported as it is.
+                return flow;
+            }
+            env.undo(mark);
+            env.pop_frame(mbase);
+        }
+        ControlFlow::Continue(())
+    }
+
+    fn by_method(
+        &mut self,
+        state: &mut State,
+        env: &mut Env,
+        todo: &mut Vec<Todo<'d>>,
+        (t, base, depth): Task<'d>,
+        method: &'d crate::ir::Method,
+        mbase: usize,
+    ) -> Flow {
+        let eval = Evaluator::new(self.domain, state);
+        for (h, a) in method.head.iter().zip(t.args.iter()) {
+            match eval.unify(env, h, mbase, a, base) {
+                Ok(true) => {}
+                Ok(false) => return ControlFlow::Continue(()),
+                Err(e) => return Stop::fail(e),
+            }
+        }
+        // The satisfiers are collected first: the state changes while the subtasks are done.
+        let n = method.vars.len();
+        for branch in &method.branches {
+            let mut satisfiers: Vec<Vec<Option<Value>>> = Vec::new();
+            eval.satisfy(env, &branch.pre, mbase, &mut |env| {
+                satisfiers.push(env.frame_values(mbase, n));
+                ControlFlow::Continue(())
+            })?;
+            if satisfiers.is_empty() {
+                continue;
+            }
+            for values in satisfiers {
+                let mark = env.mark();
+                for (i, v) in values.iter().enumerate() {
+                    if let Some(v) = v {
+                        env.unify_value(mbase + i, v);
+                    }
+                }
+                let before = todo.len();
+                todo.push(Todo::Leave);
+                todo.extend(branch.subtasks.tasks().iter().rev().map(|s| Todo::Task((s, mbase, depth + 1))));
+                let flow = self.solve(state, env, todo);
+                todo.truncate(before);
+                if flow.is_break() {
+                    return flow;
+                }
+                env.undo(mark);
+            }
+            break;
+        }
+        ControlFlow::Continue(())
+    }
+}
