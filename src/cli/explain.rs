@@ -52,6 +52,10 @@ pub struct Explain {
     /// tree is then unfinished, and a completion of it is searched from the last state.
     #[arg(long)]
     prefix: bool,
+    /// Method-choice probabilities (from `htnc priors`) for `--parsimony most-probable`
+    /// (default: uniform).
+    #[arg(long, value_name = "FILE")]
+    priors: Option<PathBuf>,
 }
 
 impl Explain {
@@ -80,7 +84,11 @@ impl Explain {
             prefix: self.prefix,
             complete_last_roots_only: false,
         };
-        let explanation = match explain::explain(&d.domain, &d.causes, &obs, &options) {
+        let model = match &self.priors {
+            Some(p) => Some(super::recognize::read_model(&d.domain, p)?),
+            None => None,
+        };
+        let explanation = match explain::explain_with(&d.domain, &d.causes, &obs, &options, model.as_ref()) {
             Ok(e) => e,
             Err(e) => {
                 eprint!("{}", render(&e, &loaded.sources[d.source], common::style()));

@@ -276,9 +276,10 @@ impl<'d> Search<'d> {
         for (&(id, d), &base) in spine.iter().zip(bases) {
             let e = &cx.causes.entries[d.entry as usize];
             let method = &domain.methods[e.method.index()];
-            // Deepest first: a parent's subtasks go after those of its unfinished child.
-            let rest: Vec<_> = pending(e, d.children.len()).map(|t| Todo::Task((t, base, 0))).collect();
-            todo.splice(0..0, rest.into_iter().rev());
+            // Root first, the next task last: a child's subtasks go on top of its parent's.
+            todo.extend(
+                pending(e, d.children.len()).map(|t| Todo::Task((t, base, 0))).collect::<Vec<_>>().into_iter().rev(),
+            );
             self.checks.push((&method.branches[e.branch].pre, base, &cx.states[cx.table.node(id).start as usize]));
         }
         self.actions.clear();

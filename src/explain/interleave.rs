@@ -110,8 +110,7 @@ impl Builder<'_, '_> {
             if self.prefix {
                 let (cx, po) = (self.cx, self.po);
                 let reductions = |entry: u32, j: usize| reductions(cx, po, entry, j);
-                let max = self.budget.max_nodes;
-                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, &reductions, max)?;
+                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, &reductions, self.budget)?;
             }
         }
         Ok(())

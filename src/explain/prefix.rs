@@ -12,7 +12,7 @@
 use smallvec::SmallVec;
 
 use super::derive::{self, Place};
-use super::table::{self, Cx, Derivation, Interrupted, NodeId, Parent, Table};
+use super::table::{self, Budget, Cx, Derivation, Interrupted, NodeId, Parent, Table};
 use crate::causes::Prefix;
 use crate::logic::Env;
 use crate::tree::Intention;
@@ -27,10 +27,10 @@ pub(super) fn unfinished_at(
     env: &mut Env,
     j: usize,
     reductions: Reductions<'_>,
-    max_nodes: usize,
+    budget: Budget,
 ) -> Result<(), Interrupted> {
-    let mut b =
-        Builder { cx, table, env, j, reductions, max_nodes, chosen: Vec::new(), found: Vec::new(), work: Vec::new() };
+    let (chosen, found, work) = (Vec::new(), Vec::new(), Vec::new());
+    let mut b = Builder { cx, table, env, j, reductions, budget, chosen, found, work, ticks: 0 };
     b.walk(j, cx.causes.root())?;
     let mut i = 0;
     while i < b.work.len() {
@@ -52,7 +52,8 @@ struct Builder<'a, 'c> {
     env: &'a mut Env,
     j: usize,
     reductions: Reductions<'a>,
-    max_nodes: usize,
+    budget: Budget,
+    ticks: u32,
     /// Observed children so far, covering `[j, p)`.
     chosen: Vec<NodeId>,
     found: Vec<Parent>,
@@ -66,6 +67,10 @@ impl Builder<'_, '_> {
     /// followed by an unfinished node from `p`.
     fn walk(&mut self, p: usize, prefix: Prefix) -> Result<(), Interrupted> {
         let (cx, n) = (self.cx, self.cx.obs.len());
+        self.ticks += 1;
+        if self.ticks.is_multiple_of(256) && self.budget.deadline.passed() {
+            return Err(Interrupted::TimedOut);
+        }
         if !self.chosen.is_empty() {
             if p == n {
                 return self.derive_all(prefix, false);
@@ -140,7 +145,7 @@ impl Builder<'_, '_> {
             let id = table::insert(self.table, intention, (j as u32, n as u32), None, Some(derivation), true);
             if self.table.nodes.len() > before {
                 self.work.push(id);
-                if self.table.nodes.len() > self.max_nodes {
+                if self.table.nodes.len() > self.budget.max_nodes {
                     return Err(Interrupted::TooLarge);
                 }
             }

@@ -297,8 +297,8 @@ impl Builder<'_, '_> {
             }
             if self.prefix {
                 let reduced_at_first_leaf = |_: u32, j: usize| SmallVec::from_slice(&[j]);
-                let max = self.budget.max_nodes;
-                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, &reduced_at_first_leaf, max)?;
+                let budget = self.budget;
+                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, &reduced_at_first_leaf, budget)?;
             }
         }
         Ok(())
