@@ -233,3 +233,29 @@ fn eval_scores_every_prefix_and_plots_the_curve() {
     assert!(run.stdout.contains("prefix curve"), "{}", run.stdout);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// On the shared Monroe corpus (skipped with a notice when absent): the sequential sessions
+/// among 4001–4040, held out from any training, every prefix recognised. The README records
+/// the curve of all 1000; this guards what it measured: the true goal a candidate for at least
+/// 90% of the prefixes of sessions whose subtasks do not interleave, and always once the whole
+/// plan is observed.
+#[test]
+fn monroe_prefixes_have_their_goal_among_the_candidates() {
+    let Some(dir) = common::corpora("monroe") else { return };
+    let d = common::domain("domains/monroe.htn");
+    let common_state = htnc::eval::read_facts(&dir.join("common-state.json")).expect("common state");
+    let sessions = htnc::eval::read_corpus(&dir.join("monroe-shop3.jsonl"), Some(4040)).expect("corpus");
+    let sequential: Vec<_> = sessions[4000..].iter().filter(|s| s.sequential == Some(true)).cloned().collect();
+    assert!(sequential.len() >= 30);
+    let model = htnc::explain::Model::uniform(&d.domain);
+    let timeout = Some(std::time::Duration::from_secs(1));
+    let curves =
+        htnc::eval::curve::prefix_curves(&d.domain, &d.causes, &common_state, &sequential, &model, timeout, &|| {});
+    let prefixes: Vec<_> = curves.iter().flat_map(|c| c.prefixes.iter()).collect();
+    let found = prefixes.iter().filter(|p| p.rank.is_some()).count();
+    assert!(found * 10 >= prefixes.len() * 9, "{found} of {} prefixes", prefixes.len());
+    for c in &curves {
+        assert_eq!(c.prefixes.len(), c.actions, "{}", c.id);
+        assert!(c.prefixes.last().is_some_and(|p| p.rank.is_some()), "{}: the whole plan", c.id);
+    }
+}
