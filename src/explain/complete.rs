@@ -53,6 +53,7 @@ pub fn complete(
         stopped: false,
         actions: Vec::new(),
         checks: Vec::new(),
+        deferred: Vec::new(),
         path: Vec::new(),
     };
     let last = states.last().expect("a state after the last observation");
@@ -152,6 +153,8 @@ struct Search<'d> {
     actions: Vec<GroundTask>,
     /// The spine's preconditions, satisfied with parameters open, to check at the end.
     checks: Vec<Check<'d>>,
+    /// The same for the search's own reductions, with the state each was made in.
+    deferred: Vec<(&'d crate::ir::Cond, usize, State)>,
     /// The compound tasks being reduced, ground, with the state they were reduced in: one
     /// that recurs unchanged below itself is a loop, and pruning it loses no completion.
     /// (`None` for one not ground when reduced).
@@ -292,7 +295,8 @@ impl<'d> Search<'d> {
 
     /// Whether the levels' preconditions hold with the bindings the search made.
     fn checked(&self, env: &mut Env) -> Result<bool, EvalError> {
-        for &(pre, base, at) in &self.checks {
+        let deferred = self.deferred.iter().map(|(pre, base, at)| (*pre, *base, at));
+        for (pre, base, at) in self.checks.iter().copied().chain(deferred) {
             if !Evaluator::new(self.domain, at).holds(env, pre, base)? {
                 return Ok(false);
             }
@@ -452,6 +456,11 @@ impl<'d> Search<'d> {
                 Err(e) => return Stop::fail(e),
             }
         }
+        // A task that arrives with a parameter still open (one only later subtasks fix) is
+        // reduced as bottom up: a negation over it holds for now, and the precondition is
+        // checked again, in this state, once the search has bound it.
+        let open = method.head.iter().any(|h| matches!(h, Term::Var(v) if env.value(mbase + v.0 as usize).is_none()));
+        let eval = if open { eval.open_head(mbase, &method.head) } else { eval };
         // The satisfiers are collected first: the state changes while the subtasks are done.
         let n = method.vars.len();
         for branch in &method.branches {
@@ -473,10 +482,16 @@ impl<'d> Search<'d> {
                 let before = todo.len();
                 todo.push(Todo::Leave);
                 todo.extend(branch.subtasks.tasks().iter().rev().map(|s| Todo::Task((s, mbase, depth + 1))));
+                if open {
+                    self.deferred.push((&branch.pre, mbase, state.clone()));
+                }
                 let flow = self.solve(state, env, todo);
                 todo.truncate(before);
                 if flow.is_break() {
                     return flow;
+                }
+                if open {
+                    self.deferred.pop();
                 }
                 env.undo(mark);
             }
