@@ -248,9 +248,9 @@ fn monroe_prefixes_have_their_goal_among_the_candidates() {
     let sequential: Vec<_> = sessions[4000..].iter().filter(|s| s.sequential == Some(true)).cloned().collect();
     assert!(sequential.len() >= 30);
     let model = htnc::explain::Model::uniform(&d.domain);
-    let timeout = Some(std::time::Duration::from_secs(1));
+    let options = htnc::eval::EvalOptions { timeout: Some(std::time::Duration::from_secs(1)), jobs: 0 };
     let curves =
-        htnc::eval::curve::prefix_curves(&d.domain, &d.causes, &common_state, &sequential, &model, timeout, &|| {});
+        htnc::eval::curve::prefix_curves(&d.domain, &d.causes, &common_state, &sequential, &model, &options, &|| {});
     let prefixes: Vec<_> = curves.iter().flat_map(|c| c.prefixes.iter()).collect();
     let found = prefixes.iter().filter(|p| p.rank.is_some()).count();
     assert!(found * 10 >= prefixes.len() * 9, "{found} of {} prefixes", prefixes.len());

@@ -98,8 +98,7 @@ impl Eval {
         let outcomes = eval::evaluate(&d.domain, &d.causes, &common_state, &sessions, &options, &|| bar.inc(1));
         let curves = self.prefix_curve.then(|| {
             bar.set_position(0);
-            let timeout = Some(self.timeout_per_session);
-            eval::curve::prefix_curves(&d.domain, &d.causes, &common_state, &sessions, &model, timeout, &|| bar.inc(1))
+            eval::curve::prefix_curves(&d.domain, &d.causes, &common_state, &sessions, &model, &options, &|| bar.inc(1))
         });
         bar.finish_and_clear();
         let mut report = Report::new(&outcomes, started.elapsed().as_secs_f64(), eval::peak_memory());

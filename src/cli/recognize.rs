@@ -118,9 +118,7 @@ fn read_input(
         }
     };
     let s = &sessions[0];
-    let init: Vec<Fact> = s.init.iter().chain(common).cloned().collect();
-    let actions = s.actions.iter().map(|(n, a)| (*n, a.clone(), None)).collect();
-    match htnc::explain::observations::replay(&d.domain, &init, actions) {
+    match s.replay(&d.domain, common) {
         Ok(obs) => Ok(Some((obs, s.goal(&d.domain)))),
         Err(errors) => {
             for e in &errors {

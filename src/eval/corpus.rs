@@ -5,6 +5,7 @@ use std::io::BufRead;
 use miette::Diagnostic;
 use thiserror::Error;
 
+use crate::explain::{ObservationError, Observations};
 use crate::ir::{Domain, Fact, Symbol, Value};
 use crate::json::JsonPath;
 use crate::source::canonical;
@@ -60,6 +61,13 @@ impl Session {
         let task = domain.task(self.goal.0)?;
         (domain.tasks[task.index()].arity == self.goal.1.len())
             .then(|| Intention { task, args: self.goal.1.iter().cloned().map(Some).collect() })
+    }
+
+    /// Its actions replayed from its `init` followed by the facts every session shares.
+    pub fn replay(&self, domain: &Domain, common: &[Fact]) -> Result<Observations, Vec<ObservationError>> {
+        let init: Vec<Fact> = self.init.iter().chain(common).cloned().collect();
+        let actions = self.actions.iter().map(|(n, a)| (*n, a.clone(), None)).collect();
+        crate::explain::observations::replay(domain, &init, actions)
     }
 
     /// The goal as `(name arg …)`.

@@ -11,7 +11,6 @@
 
 use std::time::{Duration, Instant};
 
-use rayon::prelude::*;
 use serde::Serialize;
 
 use super::corpus::Session;
@@ -47,30 +46,19 @@ pub struct SessionCurve {
     pub prefixes: Vec<PrefixScore>,
 }
 
-/// Recognises every prefix of every session, in parallel.
+/// Recognises every prefix of every session, in parallel, each within the options' timeout.
 pub fn prefix_curves(
     domain: &Domain,
     causes: &Causes,
     common: &[Fact],
     sessions: &[Session],
     model: &Model,
-    timeout: Option<Duration>,
+    options: &super::EvalOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<SessionCurve> {
-    let run = || {
-        sessions
-            .par_iter()
-            .map(|s| {
-                let c = session(domain, causes, common, s, model, timeout);
-                progress();
-                c
-            })
-            .collect()
-    };
-    match rayon::ThreadPoolBuilder::new().stack_size(64 << 20).build() {
-        Ok(pool) => pool.install(run),
-        Err(_) => run(),
-    }
+    super::in_parallel(sessions, options.jobs, progress, &|s| {
+        session(domain, causes, common, s, model, options.timeout)
+    })
 }
 
 fn session(
@@ -83,9 +71,7 @@ fn session(
 ) -> SessionCurve {
     let mut curve = SessionCurve { id: s.id.clone(), actions: s.actions.len(), prefixes: Vec::new() };
     let Some(goal) = s.goal(domain) else { return curve };
-    let init: Vec<Fact> = s.init.iter().chain(common).cloned().collect();
-    let actions = s.actions.iter().map(|(n, a)| (*n, a.clone(), None)).collect();
-    let Ok(all) = crate::explain::observations::replay(domain, &init, actions) else { return curve };
+    let Ok(all) = s.replay(domain, common) else { return curve };
     let options = RecognizeOptions { timeout, max_interleave: None };
     for k in 1..=all.len() {
         let started = Instant::now();

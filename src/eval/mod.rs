@@ -113,17 +113,28 @@ pub fn evaluate(
     options: &EvalOptions,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Outcome> {
+    in_parallel(sessions, options.jobs, progress, &|s| score(domain, causes, common, s, options.timeout))
+}
+
+/// `f` of every session on `jobs` threads (0: all cores) with deep stacks; `progress` is
+/// called once per finished session.
+pub(crate) fn in_parallel<T: Send>(
+    sessions: &[Session],
+    jobs: usize,
+    progress: &(dyn Fn() + Sync),
+    f: &(dyn Fn(&Session) -> T + Sync),
+) -> Vec<T> {
     let run = || {
         sessions
             .par_iter()
             .map(|s| {
-                let outcome = score(domain, causes, common, s, options.timeout);
+                let out = f(s);
                 progress();
-                outcome
+                out
             })
             .collect()
     };
-    match rayon::ThreadPoolBuilder::new().num_threads(options.jobs).stack_size(64 << 20).build() {
+    match rayon::ThreadPoolBuilder::new().num_threads(jobs).stack_size(64 << 20).build() {
         Ok(pool) => pool.install(run),
         Err(_) => run(),
     }
@@ -157,9 +168,7 @@ pub fn score(domain: &Domain, causes: &Causes, common: &[Fact], s: &Session, tim
         return finish(out);
     };
     // The session's own facts come first, then the shared ones, as the corpus prescribes.
-    let init: Vec<Fact> = s.init.iter().chain(common).cloned().collect();
-    let actions = s.actions.iter().map(|(n, a)| (*n, a.clone(), None)).collect();
-    let obs = match explain::observations::replay(domain, &init, actions) {
+    let obs = match s.replay(domain, common) {
         Ok(o) => o,
         Err(e) => {
             out.miss = Some(Miss::NotApplicable);

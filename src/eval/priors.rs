@@ -176,9 +176,7 @@ fn session(domain: &Domain, causes: &Causes, common: &[Fact], s: &Session, optio
     if let Some(goal) = s.goal(domain) {
         counts.goal[goal.task.index()] += 1.0;
     }
-    let init: Vec<Fact> = s.init.iter().chain(common).cloned().collect();
-    let actions = s.actions.iter().map(|(n, a)| (*n, a.clone(), None)).collect();
-    let (Some(tree), Ok(obs)) = (&s.tree, explain::observations::replay(domain, &init, actions)) else { return counts };
+    let (Some(tree), Ok(obs)) = (&s.tree, s.replay(domain, common)) else { return counts };
     let Ok(e) = explain::explain(domain, causes, &obs, options) else { return counts };
     let mut used = vec![false; s.actions.len()];
     let mut walk = Walk { domain, causes, table: &e.table, actions: &s.actions, used: &mut used, counts: &mut counts };
