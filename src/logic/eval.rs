@@ -94,9 +94,11 @@ impl<'a> Evaluator<'a> {
         Evaluator { open: Some((base, head)), ..self }
     }
 
-    /// Whether a condition mentions a head parameter left open (see `open_head`).
+    /// Whether a condition mentions a head parameter left open (see `open_head`), also from
+    /// inside an axiom it was passed to: `(can-lift ?person ?obj)` with `?obj` open must not
+    /// fail on the axiom's `(not (equal ?person ?obj))`.
     fn mentions_open(&self, env: &Env, cond: &Cond, base: usize) -> bool {
-        self.open.is_some_and(|(open_base, head)| base == open_base && mentions_unbound(env, cond, base, head))
+        self.open.is_some_and(|open| mentions_open_in(env, cond, base, open))
     }
 
     /// An evaluator for a state, trying satisfiers in `order`.
@@ -498,20 +500,30 @@ fn render(args: &[Value]) -> String {
 /// Whether a condition of the clause at `base` mentions one of its head parameters (`head`)
 /// that is not bound.
 pub fn mentions_unbound(env: &Env, cond: &Cond, base: usize, head: &[Term]) -> bool {
-    let open = |t: &Term| match t {
+    mentions_open_in(env, cond, base, (base, head))
+}
+
+/// Whether a condition of the frame at `base` mentions, directly or through an alias (an
+/// axiom's variable bound to its caller's), an unbound head parameter of the clause `open`.
+fn mentions_open_in(env: &Env, cond: &Cond, base: usize, open: (usize, &[Term])) -> bool {
+    let (open_base, head) = open;
+    let is_open = |t: &Term| match t {
         Term::Var(v) => {
-            env.value(base + v.0 as usize).is_none() && head.iter().any(|h| matches!(h, Term::Var(x) if x == v))
+            let cell = env.deref(base + v.0 as usize);
+            env.value(cell).is_none()
+                && head.iter().any(|h| matches!(h, Term::Var(x) if env.deref(open_base + x.0 as usize) == cell))
         }
         _ => false,
     };
+    let within = |c: &Cond| mentions_open_in(env, c, base, open);
     match cond {
-        Cond::And(items) | Cond::Or(items) => items.iter().any(|c| mentions_unbound(env, c, base, head)),
-        Cond::Not(inner) => mentions_unbound(env, inner, base, head),
-        Cond::Forall(a, b) => mentions_unbound(env, a, base, head) || mentions_unbound(env, b, base, head),
-        Cond::Atom(a) => a.args.iter().any(open),
-        Cond::Equal(a, b) => open(a) || open(b),
-        Cond::Assign(_, t, _) => open(t),
-        Cond::Test(call) => call.args.iter().any(open),
+        Cond::And(items) | Cond::Or(items) => items.iter().any(within),
+        Cond::Not(inner) => within(inner),
+        Cond::Forall(a, b) => within(a) || within(b),
+        Cond::Atom(a) => a.args.iter().any(is_open),
+        Cond::Equal(a, b) => is_open(a) || is_open(b),
+        Cond::Assign(_, t, _) => is_open(t),
+        Cond::Test(call) => call.args.iter().any(is_open),
         Cond::Bound(_) => false,
     }
 }
