@@ -6,6 +6,7 @@ mod compile;
 mod eval;
 mod explain;
 mod export;
+mod fmt;
 mod generate;
 mod hooks;
 mod imitate;
@@ -37,6 +38,8 @@ enum Command {
     Explain(explain::Explain),
     /// Export a domain and its problems to HDDL, for other planners.
     Export(export::Export),
+    /// Lay out .htn files in the canonical way (--check: only report which would change).
+    Fmt(fmt::Fmt),
     /// Plan a problem (SHOP2 semantics).
     Plan(plan::Plan),
     /// Learn method-choice probabilities from the true trees of a plan corpus.
@@ -82,6 +85,7 @@ impl Cli {
             Command::Eval(c) => c.run(),
             Command::Explain(c) => c.run(),
             Command::Export(c) => c.run(),
+            Command::Fmt(c) => c.run(),
             Command::Plan(c) => c.run(),
             Command::Priors(c) => c.run(),
             Command::Recognize(c) => c.run(),

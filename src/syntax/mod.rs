@@ -6,10 +6,12 @@
 
 pub mod ast;
 mod error;
+pub mod format;
 mod forms;
 mod hddl;
 mod scan;
 mod sexp;
+pub mod tokens;
 
 pub use crate::source::canonical;
 pub use error::SyntaxError;

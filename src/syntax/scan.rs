@@ -29,7 +29,7 @@ fn is_space(c: char) -> bool {
     matches!(c, ' ' | '\t' | '\r' | '\n' | '\u{feff}')
 }
 
-fn is_delimiter(b: u8) -> bool {
+pub(super) fn is_delimiter(b: u8) -> bool {
     matches!(b, b' ' | b'\t' | b'\r' | b'\n' | b'(' | b')' | b'"' | b';')
 }
 
@@ -53,7 +53,7 @@ pub fn scan(text: &str) -> Scan {
             }
             b';' => i = bytes[i..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |p| i + p),
             b'"' => i = string_end(bytes, i),
-            b'#' if bytes.get(i + 1) == Some(&b'|') => match comment_end(bytes, i, lists) {
+            b'#' if bytes.get(i + 1) == Some(&b'|') => match comment_end(bytes, i, MAX_NESTING - lists) {
                 Ok(end) => i = end,
                 Err(scan) => return scan,
             },
@@ -73,7 +73,7 @@ pub fn scan(text: &str) -> Scan {
 
 /// One past the closing quote of the string opening at `start` (the end of the text when it
 /// is never closed).
-fn string_end(bytes: &[u8], start: usize) -> usize {
+pub(super) fn string_end(bytes: &[u8], start: usize) -> usize {
     let mut i = start + 1;
     while i < bytes.len() {
         match bytes[i] {
@@ -85,15 +85,16 @@ fn string_end(bytes: &[u8], start: usize) -> usize {
     bytes.len()
 }
 
-/// One past the `|#` closing the block comment opening at `start`, nested comments included.
-fn comment_end(bytes: &[u8], start: usize, lists: usize) -> Result<usize, Scan> {
+/// One past the `|#` closing the block comment opening at `start`, nested comments included;
+/// `room` is how many levels of nesting (itself included) the limit still allows.
+pub(super) fn comment_end(bytes: &[u8], start: usize, room: usize) -> Result<usize, Scan> {
     let mut depth = 0usize;
     let mut i = start;
     while i + 1 < bytes.len() {
         match (bytes[i], bytes[i + 1]) {
             (b'#', b'|') => {
                 depth += 1;
-                if lists + depth > MAX_NESTING {
+                if depth > room {
                     return Err(Scan::TooDeep(Span::new(i, i + 2)));
                 }
                 i += 2;

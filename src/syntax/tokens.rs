@@ -1,0 +1,145 @@
+//! The text as a flat list of tokens, comments included, read as the grammar reads it: what
+//! the formatter lays out and what an editor colours. Unlike the reader it keeps comments and
+//! the exact text of every token, and it never fails: an unterminated string or block comment
+//! runs to the end of the text.
+
+use super::scan::{comment_end, is_delimiter, string_end};
+use crate::source::Span;
+
+/// What a token is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TokenKind {
+    /// `(`.
+    Open,
+    /// `)`.
+    Close,
+    /// `; …` to the end of the line.
+    LineComment,
+    /// `#| … |#`, nested ones included.
+    BlockComment,
+    /// `"…"`.
+    String,
+    /// `?name`.
+    Variable,
+    /// An integer or a float.
+    Number,
+    /// Any other symbol.
+    Symbol,
+}
+
+impl TokenKind {
+    /// Whether the token is a comment.
+    pub fn is_comment(self) -> bool {
+        matches!(self, TokenKind::LineComment | TokenKind::BlockComment)
+    }
+}
+
+/// One token with its span.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Token {
+    /// What it is.
+    pub kind: TokenKind,
+    /// Where it is.
+    pub span: Span,
+}
+
+/// Every token of the text, in order.
+pub fn tokens(text: &str) -> Vec<Token> {
+    let bytes = text.as_bytes();
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        let (kind, end) = match bytes[i] {
+            b'(' => (TokenKind::Open, i + 1),
+            b')' => (TokenKind::Close, i + 1),
+            b';' => {
+                (TokenKind::LineComment, bytes[i..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |p| i + p))
+            }
+            b'"' => (TokenKind::String, string_end(bytes, i).min(bytes.len())),
+            b'#' if bytes.get(i + 1) == Some(&b'|') => {
+                (TokenKind::BlockComment, comment_end(bytes, i, usize::MAX).unwrap_or(bytes.len()))
+            }
+            _ => {
+                let c = text[i..].chars().next().unwrap_or(' ');
+                if c.is_whitespace() || c == '\u{feff}' {
+                    i += c.len_utf8();
+                    continue;
+                }
+                let end = bytes[i..].iter().position(|&b| is_delimiter(b)).map_or(bytes.len(), |p| i + p);
+                (word_kind(&text[i..end]), end)
+            }
+        };
+        out.push(Token { kind, span: Span::new(i, end) });
+        i = end;
+    }
+    out
+}
+
+/// A variable, a number (the grammar's `number` rule) or a symbol.
+fn word_kind(word: &str) -> TokenKind {
+    if word.starts_with('?') {
+        return TokenKind::Variable;
+    }
+    let digits = |s: &str| s.len() - s.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+    let rest = word.strip_prefix(['+', '-']).unwrap_or(word);
+    let whole = digits(rest);
+    if whole == 0 {
+        return TokenKind::Symbol;
+    }
+    let mut rest = &rest[whole..];
+    if let Some(fraction) = rest.strip_prefix('.') {
+        let n = digits(fraction);
+        if n == 0 {
+            return TokenKind::Symbol;
+        }
+        rest = &fraction[n..];
+    }
+    if let Some(exponent) = rest.strip_prefix(['e', 'E']) {
+        let exponent = exponent.strip_prefix(['+', '-']).unwrap_or(exponent);
+        let n = digits(exponent);
+        if n == 0 {
+            return TokenKind::Symbol;
+        }
+        rest = &exponent[n..];
+    }
+    if rest.is_empty() { TokenKind::Number } else { TokenKind::Symbol }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kinds(text: &str) -> Vec<(TokenKind, &str)> {
+        tokens(text).into_iter().map(|t| (t.kind, &text[t.span.start as usize..t.span.end as usize])).collect()
+    }
+
+    #[test]
+    fn comments_strings_and_words_are_told_apart() {
+        use TokenKind::*;
+        let text = "(a ?x ?_y 1 -2.5e3 1a \"s (t)\" ; c (d\n #| x #| y |# |# b)";
+        assert_eq!(
+            kinds(text),
+            [
+                (Open, "("),
+                (Symbol, "a"),
+                (Variable, "?x"),
+                (Variable, "?_y"),
+                (Number, "1"),
+                (Number, "-2.5e3"),
+                (Symbol, "1a"),
+                (String, "\"s (t)\""),
+                (LineComment, "; c (d"),
+                (BlockComment, "#| x #| y |# |#"),
+                (Symbol, "b"),
+                (Close, ")"),
+            ]
+        );
+    }
+
+    #[test]
+    fn unterminated_strings_and_comments_run_to_the_end() {
+        assert_eq!(kinds("(a \"b c")[2], (TokenKind::String, "\"b c"));
+        assert_eq!(kinds("a #| b #| |#")[1], (TokenKind::BlockComment, "#| b #| |#"));
+        assert_eq!(kinds("a#|b"), [(TokenKind::Symbol, "a#|b")]);
+    }
+}
