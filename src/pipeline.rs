@@ -135,7 +135,7 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
     let mut loaded_problems = Vec::new();
     let known: Vec<&str> = files.iter().flat_map(|f| f.domains.iter().map(|d| d.name.text.as_str())).collect();
     for (i, p) in problems {
-        let mut di = domains.iter().position(|d| d.domain.name.as_str() == p.domain.text);
+        let mut di = domains.iter().position(|d| *d.domain.name.as_str() == *p.domain.text);
         // IPC problems sometimes name another domain than the one they come with: with one
         // domain given, an HDDL problem is checked against it, with a warning.
         if di.is_none() && p.language == Language::Hddl && known.len() == 1 && domains.len() == 1 {

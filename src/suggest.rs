@@ -2,17 +2,17 @@
 
 /// The candidate closest to `name`, if it is close enough to be a plausible typo: a few
 /// insertions, deletions, substitutions or swaps, fewer for short names.
-pub fn closest<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+pub fn closest<S: AsRef<str>>(name: &str, candidates: impl IntoIterator<Item = S>) -> Option<S> {
     let len = name.chars().count();
     let allowed = match len {
         0..=4 => 1,
         5..=8 => 2,
         _ => 3,
     };
-    let mut best: Option<(usize, &str)> = None;
+    let mut best: Option<(usize, S)> = None;
     for candidate in candidates {
-        let d = strsim::osa_distance(name, candidate);
-        if d > 0 && d <= allowed && best.is_none_or(|(b, _)| d < b) {
+        let d = strsim::osa_distance(name, candidate.as_ref());
+        if d > 0 && d <= allowed && best.as_ref().is_none_or(|(b, _)| d < *b) {
             best = Some((d, candidate));
         }
     }

@@ -94,7 +94,7 @@ fn the_three_observation_forms_agree() {
                 .iter()
                 .map(|f| {
                     serde_json::json!(
-                        [f.pred.as_str()]
+                        [f.pred.as_str().to_string()]
                             .into_iter()
                             .map(serde_json::Value::from)
                             .chain(f.args.iter().map(|v| serde_json::to_value(v).unwrap()))
@@ -103,7 +103,7 @@ fn the_three_observation_forms_agree() {
                 })
                 .collect();
             let action: Vec<serde_json::Value> =
-                std::iter::once(serde_json::Value::from(d.domain.tasks[a.task.index()].name.as_str()))
+                std::iter::once(serde_json::Value::from(d.domain.tasks[a.task.index()].name.as_str().to_string()))
                     .chain(a.args.iter().map(|v| serde_json::to_value(v).unwrap()))
                     .collect();
             serde_json::json!({"state": facts, "action": action}).to_string()

@@ -61,8 +61,9 @@ fn an_arm_that_cannot_reach_is_replaced_by_the_other_or_by_a_hand_off() {
     let im = run(&d, &demo, &scene);
     trial(&d, "remove_red_drive_1", &demo, &scene);
     let plan = &im.outcome.plans[0];
-    let names: Vec<&str> = plan.actions.iter().map(|a| d.domain.tasks[a.task.index()].name.as_str()).collect();
-    assert!(names.contains(&"!hand-off"), "{names:?}");
+    let names: Vec<htnc::ir::SymbolName> =
+        plan.actions.iter().map(|a| d.domain.tasks[a.task.index()].name.as_str()).collect();
+    assert!(names.iter().any(|n| *n == "!hand-off"), "{names:?}");
     assert!(grasps(&im, 2.0), "the right arm takes the drive");
 
     // With neither arm reaching the bin there is no plan, and the failure says where.
@@ -254,9 +255,9 @@ fn an_object_to_hold_is_handed_over_when_the_holding_arm_cannot_reach_it() {
     scene.reach.insert("right".into(), without(&[&red.red_slot], &scene));
     let im = run(&d, &demo, &scene);
     assert_eq!(im.outcome.status, Status::Found);
-    let names: Vec<&str> =
+    let names: Vec<htnc::ir::SymbolName> =
         im.outcome.plans[0].actions.iter().map(|a| d.domain.tasks[a.task.index()].name.as_str()).collect();
-    assert!(names.contains(&"!hand-off"), "the left arm takes it and hands it over: {names:?}");
+    assert!(names.iter().any(|n| *n == "!hand-off"), "the left arm takes it and hands it over: {names:?}");
     trial(&d, "swap_red_with_green_1", &demo, &scene);
 }
 

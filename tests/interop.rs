@@ -159,7 +159,7 @@ fn every_bundled_problem_of_blocks_and_monroe_plans_to_a_plan_that_verifies() {
                 serde_json::to_string(
                     &htnc::output::plan::View {
                         domain: &d.domain,
-                        problem: p.problem.name.as_str(),
+                        problem: &p.problem.name.as_str(),
                         outcome: &outcome,
                         stats: None,
                     }

@@ -278,7 +278,7 @@ proptest! {
         let e = common::explain(&d, &o, Parsimony::TopLevel);
         let inside = htnc::explain::probability::inside(&e.table, &d.causes, &m);
         for (id, node) in e.table.nodes.iter().enumerate() {
-            let u = (0..16).find(|&s| name(&r, s) == d.domain.tasks[node.intention.task.index()].name.as_str()).expect("a symbol");
+            let u = (0..16).find(|&s| d.domain.tasks[node.intention.task.index()].name.as_str() == name(&r, s)).expect("a symbol");
             let brute: f64 = oracle.trees(u, node.start as usize, node.end as usize, true, &mut Vec::new()).iter().sum();
             prop_assert!(close(inside[id], brute), "node {id} ({}) [{},{}): {} vs {}\n{}", name(&r, u), node.start, node.end, inside[id], brute, source(&r));
         }

@@ -169,7 +169,8 @@ fn every_order_of_a_large_unordered_group_is_searched() {
     )
     .expect("plan");
     let plan = outcome.plans.first().expect("the reverse order is found");
-    let names: Vec<&str> = plan.actions.iter().map(|a| d.domain.tasks[a.task.index()].name.as_str()).collect();
+    let names: Vec<htnc::ir::SymbolName> =
+        plan.actions.iter().map(|a| d.domain.tasks[a.task.index()].name.as_str()).collect();
     assert_eq!(names, ["!s8", "!s7", "!s6", "!s5", "!s4", "!s3", "!s2", "!s1"]);
 }
 

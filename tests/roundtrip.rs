@@ -23,7 +23,7 @@ fn every_compound_task_of_the_toy_domain() {
     let mut checked = 0;
     for t in &d.domain.tasks {
         if matches!(t.kind, TaskKind::Compound(_)) {
-            assert!(common::roundtrip::round_trip(&d, &init, &task(&d, t.name.as_str(), &[]), None), "{}", t.name);
+            assert!(common::roundtrip::round_trip(&d, &init, &task(&d, &t.name.as_str(), &[]), None), "{}", t.name);
             checked += 1;
         }
     }
@@ -66,9 +66,9 @@ proptest! {
     #[test]
     fn random_toy_tasks(which in 0usize..10, seed in any::<u64>()) {
         let d = common::domain("domains/toy.htn");
-        let compound: Vec<&str> = d.domain.tasks.iter().filter(|t| matches!(t.kind, TaskKind::Compound(_))).map(|t| t.name.as_str()).collect();
+        let compound: Vec<htnc::ir::SymbolName> = d.domain.tasks.iter().filter(|t| matches!(t.kind, TaskKind::Compound(_))).map(|t| t.name.as_str()).collect();
         let init = State::new(&d.domain);
-        prop_assert!(common::roundtrip::round_trip(&d, &init, &task(&d, compound[which], &[]), Some(seed)));
+        prop_assert!(common::roundtrip::round_trip(&d, &init, &task(&d, &compound[which], &[]), Some(seed)));
     }
 }
 

@@ -37,7 +37,7 @@ fn tools_go_on_the_hooks_that_fit_them_in_new_workshops() {
             let Some(Value::Sym(tool)) = &i.args[0] else { panic!("a tool") };
             let hangs_on = last.iter().find(|f| f.pred == Symbol::intern("lies") && f.args[0] == Value::Sym(*tool));
             let hook = hangs_on.map(|f| f.args[1].to_string()).expect("the tool lies somewhere");
-            let tool_kind = scene.object(tool.as_str()).map(|o| o.kind.to_lowercase()).expect("a tool of the scene");
+            let tool_kind = scene.object(&tool.as_str()).map(|o| o.kind.to_lowercase()).expect("a tool of the scene");
             let shape = scene.object(&hook).and_then(|h| h.attributes.get("shape").cloned());
             assert_eq!(shape.as_deref(), Some(tool_kind.as_str()), "seed {seed}: {tool} on {hook}");
         }

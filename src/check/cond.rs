@@ -4,6 +4,7 @@
 use super::CheckError;
 use super::lower::{Lowerer, Scope, constant, hook_kind};
 use crate::hooks::HookKind;
+use crate::ir::SymbolName;
 use crate::ir::{self, HookId, Symbol, Term};
 use crate::source::Span;
 use crate::suggest::closest;
@@ -13,8 +14,8 @@ impl Lowerer<'_> {
     pub(super) fn hook(&mut self, name: &ast::Name, nargs: usize, span: Span, kind: HookKind) -> Option<HookId> {
         let sym = Symbol::intern(&name.text);
         let Some(hook) = self.hooks.get(sym) else {
-            let known: Vec<&str> = self.hooks.iter().map(|h| h.name.as_str()).collect();
-            let help = match closest(&name.text, known.iter().copied()) {
+            let known: Vec<SymbolName> = self.hooks.iter().map(|h| h.name.as_str()).collect();
+            let help = match closest(&name.text, known) {
                 Some(s) => format!("did you mean `{s}`?"),
                 None => "register it with `Hooks::test` or `Hooks::function` before compiling; `htnc hooks` lists the built-in ones".to_string(),
             };

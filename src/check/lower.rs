@@ -1,5 +1,6 @@
 //! Lowering: names become ids, conditions and networks are compiled, variables get slots.
 
+use crate::ir::SymbolName;
 use std::sync::Arc;
 
 use indexmap::IndexMap;
@@ -92,9 +93,8 @@ pub(super) fn constant(term: &ast::Term) -> Option<ir::Value> {
     }
 }
 
-pub(super) fn unknown_task<'a>(name: &ast::Name, known: impl IntoIterator<Item = &'a str>) -> CheckError {
-    let known: Vec<&str> = known.into_iter().collect();
-    let help = match closest(&name.text, known.iter().copied()) {
+pub(super) fn unknown_task<S: AsRef<str>>(name: &ast::Name, known: impl IntoIterator<Item = S>) -> CheckError {
+    let help = match closest(&name.text, known).as_ref().map(AsRef::as_ref) {
         Some(s) => format!("did you mean `{s}`?"),
         None if name.text.starts_with('!') => format!("define it with `(:operator ({} …) PRE DELETE ADD)`", name.text),
         None => format!("define it with `(:method ({} …) PRE SUBTASKS)`", name.text),
@@ -407,7 +407,7 @@ impl<'a> Lowerer<'a> {
                 id
             }
             None => {
-                let known: Vec<&'static str> = self.tasks.iter().map(|t| t.name.as_str()).collect();
+                let known: Vec<SymbolName> = self.tasks.iter().map(|t| t.name.as_str()).collect();
                 self.errors.push(unknown_task(&atom.name, known));
                 return None;
             }
@@ -483,7 +483,7 @@ impl<'a> Lowerer<'a> {
                 .enumerate()
                 .filter(|&(j, q)| self.produced[j] && q.name != p.name)
                 .map(|(_, q)| q.name.as_str());
-            let help = match closest(p.name.as_str(), similar) {
+            let help = match closest(&p.name.as_str(), similar) {
                 Some(s) => format!("did you mean `{s}`?"),
                 None if !states_known => {
                     from_states.push(format!("{}/{}", p.name, p.arity));

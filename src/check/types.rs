@@ -27,7 +27,7 @@ pub fn lower(decls: &ast::Declarations, errors: &mut Vec<CheckError>) -> Types {
         while i < ancestors.len() {
             for &p in &parents[&ancestors[i]] {
                 if p == t {
-                    let at = decls.types.iter().find(|d| d.name.text == t.as_str()).map(|d| d.name.span);
+                    let at = decls.types.iter().find(|d| *d.name.text == *t.as_str()).map(|d| d.name.span);
                     errors.push(CheckError::TypeCycle { name: t.to_string(), span: at.unwrap_or_default() });
                 } else if !ancestors.contains(&p) {
                     ancestors.push(p);

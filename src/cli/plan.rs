@@ -98,7 +98,7 @@ impl Plan {
         };
         timings.lap("plan");
         let stats = self.stats.then(htnc::eval::peak_memory);
-        let view = View { domain: &d.domain, problem: p.problem.name.as_str(), outcome: &outcome, stats };
+        let view = View { domain: &d.domain, problem: &p.problem.name.as_str(), outcome: &outcome, stats };
         let mut out = match self.format {
             PlanFormat::Text => view.text(),
             PlanFormat::Json if self.timings => timings.json_with(view.json()),

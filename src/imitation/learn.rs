@@ -25,7 +25,7 @@ impl Names {
         if let Some(name) = self.objects.get(&id) {
             return (name.clone(), false);
         }
-        let name = self.fresh(variable(id.as_str()));
+        let name = self.fresh(variable(&id.as_str()));
         self.objects.insert(id, name.clone());
         (name, true)
     }
@@ -136,7 +136,7 @@ fn items_close(text: &str, name: Symbol) -> Option<usize> {
         let items = f.as_list()?;
         let head = items.first()?.as_symbol()?;
         let named = items.get(1)?.as_symbol()?;
-        if crate::source::canonical(head) != "defdomain" || crate::source::canonical(named) != name.as_str() {
+        if crate::source::canonical(head) != "defdomain" || crate::source::canonical(named) != *name.as_str() {
             return None;
         }
         let list = items.get(2).filter(|l| l.as_list().is_some())?;

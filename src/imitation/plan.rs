@@ -36,7 +36,7 @@ pub struct Imitation {
 
 /// Whether a symbol names an object of the demonstration (in its states or its scene).
 fn is_demo_object(s: Symbol, objects: &HashSet<Symbol>, demo: &Scene) -> bool {
-    objects.contains(&s) || demo.object(s.as_str()).is_some()
+    objects.contains(&s) || demo.object(&s.as_str()).is_some()
 }
 
 /// Replaces matched demo objects in each intention; a demo object without counterpart fails.
@@ -54,14 +54,16 @@ pub fn substitute(
                 .args
                 .iter()
                 .map(|a| match a {
-                    Some(Value::Sym(s)) if is_demo_object(*s, objects, demo) => match matching.pairs.get(s.as_str()) {
-                        Some(to) => Ok(Some(Value::sym(to))),
-                        None => Err(ImitationError::MissingCounterpart {
-                            object: s.to_string(),
-                            kind: demo.object(s.as_str()).map_or("unknown".to_string(), |o| o.kind.clone()),
-                            intention: intention_text(d, i),
-                        }),
-                    },
+                    Some(Value::Sym(s)) if is_demo_object(*s, objects, demo) => {
+                        match matching.pairs.get(&*s.as_str()) {
+                            Some(to) => Ok(Some(Value::sym(to))),
+                            None => Err(ImitationError::MissingCounterpart {
+                                object: s.to_string(),
+                                kind: demo.object(&s.as_str()).map_or("unknown".to_string(), |o| o.kind.clone()),
+                                intention: intention_text(d, i),
+                            }),
+                        }
+                    }
                     Some(v) => Ok(Some(v.clone())),
                     None => Err(ImitationError::UnknownArgument { intention: intention_text(d, i) }),
                 })
@@ -245,7 +247,7 @@ pub fn imitate(
     let matching = match_scenes(demo, scene, &named, &constants);
     let intentions = substitute(d, &chosen.intentions, &objects, demo, &matching)?;
     let rename = |v: &Value| match v {
-        Value::Sym(s) => matching.pairs.get(s.as_str()).map_or_else(|| v.clone(), |to| Value::sym(to)),
+        Value::Sym(s) => matching.pairs.get(&*s.as_str()).map_or_else(|| v.clone(), |to| Value::sym(to)),
         other => other.clone(),
     };
     let init = State::from_facts(&d.domain, &scene.facts(profile));

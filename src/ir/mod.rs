@@ -16,7 +16,7 @@ use std::sync::Arc;
 use rustc_hash::FxHashMap;
 
 pub use network::{Cycle, Network, Precedence, Shape};
-pub use symbol::Symbol;
+pub use symbol::{Symbol, SymbolName, SymbolScope};
 pub use value::{JsonValueError, Value};
 
 use crate::hooks::Hook;
@@ -330,9 +330,9 @@ impl Domain {
     }
 
     /// How the domain's file spells a task's name.
-    pub fn task_spelling(&self, task: TaskId) -> &str {
+    pub fn task_spelling(&self, task: TaskId) -> std::borrow::Cow<'_, str> {
         let name = self.tasks[task.index()].name;
-        self.spelling.tasks.get(&name).map_or(name.as_str(), |s| s)
+        self.spelling.tasks.get(&name).map_or_else(|| name.as_str().into_cow(), |s| (**s).into())
     }
 
     /// A branch's label, or `NAME-M.B` (1-based) when the source gives none.

@@ -33,7 +33,7 @@ impl HddlNames {
         let tasks = (0..domain.tasks.len())
             .map(|t| {
                 let name = domain.task_spelling(TaskId(t as u32));
-                name.strip_prefix('!').unwrap_or(name).to_string()
+                name.strip_prefix('!').unwrap_or(&name).to_string()
             })
             .collect::<Vec<_>>();
         let mut taken: FxHashSet<String> = FxHashSet::default();
@@ -43,7 +43,9 @@ impl HddlNames {
             let nth = domain.methods_of(method.task).iter().position(|&x| x.index() == m).unwrap_or(0) + 1;
             let mut names = Vec::with_capacity(method.branches.len());
             for (b, branch) in method.branches.iter().enumerate() {
-                let label = branch.label.map(|l| domain.spelling.methods.get(&l).map_or(l.as_str(), |s| s).to_string());
+                let label = branch
+                    .label
+                    .map(|l| domain.spelling.methods.get(&l).map_or_else(|| l.as_str().to_string(), |s| s.to_string()));
                 let mut name = label.clone().unwrap_or_else(|| format!("{task}-{nth}-{}", b + 1));
                 if taken.contains(&name.to_lowercase()) && label.is_some() {
                     name = format!("{task}-{name}");
@@ -93,7 +95,9 @@ impl HddlNames {
 /// value that is not a symbol with an HDDL name (numbers, lists, matrices, poses).
 pub fn object_name(domain: &Domain, problem: Option<&Problem>, v: &Value) -> Option<String> {
     let Value::Sym(s) = v else { return None };
-    let spelled =
-        problem.and_then(|p| p.spelling.get(s)).or_else(|| domain.spelling.objects.get(s)).map_or(s.as_str(), |w| w);
-    is_hddl_name(spelled).then(|| spelled.to_string())
+    let spelled = problem
+        .and_then(|p| p.spelling.get(s))
+        .or_else(|| domain.spelling.objects.get(s))
+        .map_or_else(|| s.as_str().into_cow(), |w| (**w).into());
+    is_hddl_name(&spelled).then(|| spelled.into_owned())
 }

@@ -155,7 +155,7 @@ impl fmt::Display for Value {
 impl serde::Serialize for Value {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
-            Value::Sym(sym) => s.serialize_str(sym.as_str()),
+            Value::Sym(sym) => s.serialize_str(&sym.as_str()),
             Value::Int(i) => s.serialize_i64(*i),
             Value::Float(x) => s.serialize_f64(*x),
             Value::Bool(b) => s.serialize_bool(*b),

@@ -22,8 +22,8 @@ impl View<'_> {
         for i in &self.imitation.chosen.intentions {
             for a in i.args.iter().flatten() {
                 if let Value::Sym(s) = a
-                    && self.imitation.matching.pairs.contains_key(s.as_str())
-                    && !out.iter().any(|o| o == s.as_str())
+                    && self.imitation.matching.pairs.contains_key(&*s.as_str())
+                    && !out.iter().any(|o| **o == *s.as_str())
                 {
                     out.push(s.to_string());
                 }

@@ -210,7 +210,7 @@ pub fn session_json(domain: &Domain, problem: &crate::ir::Problem, session: &cra
     serde_json::json!({
         "id": format!("session-{:05}", session.number),
         "goal": goal,
-        "tree": plan_tree_json(domain, problem.name.as_str(), &plan.trees),
+        "tree": plan_tree_json(domain, &problem.name.as_str(), &plan.trees),
         "actions": plan.actions.iter().map(|a| action_json(domain, a)).collect::<Vec<_>>(),
         "init": problem.facts.iter().map(fact_json).collect::<Vec<_>>(),
         "interleaved": session.interleaved,

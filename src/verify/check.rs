@@ -184,7 +184,7 @@ impl<'a> Resolver<'a> {
             if hddl == written {
                 return Ok(t);
             }
-            if canonical(hddl) == wanted || self.domain.tasks[t.index()].name.as_str() == wanted {
+            if canonical(hddl) == wanted || *self.domain.tasks[t.index()].name.as_str() == *wanted {
                 loose.get_or_insert(t);
             }
         }

@@ -187,7 +187,7 @@ fn resolve(
     let Some((task, op)) = op else {
         let primitives =
             domain.tasks.iter().filter(|t| matches!(t.kind, TaskKind::Primitive(_))).map(|t| t.name.as_str());
-        let help = match crate::suggest::closest(name.as_str(), primitives) {
+        let help = match crate::suggest::closest(&name.as_str(), primitives) {
             Some(s) => format!("did you mean `{s}`?"),
             None => "observed actions are primitive tasks (`!name`) with an operator in the domain".to_string(),
         };

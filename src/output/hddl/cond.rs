@@ -21,7 +21,7 @@ pub(super) struct Frame {
 impl Frame {
     /// A frame for a clause's variables, none bound; names made HDDL names, distinct.
     pub fn new(vars: &Vars, taken: &mut BTreeSet<String>) -> Frame {
-        let names = vars.names.iter().map(|n| fresh(n.as_str(), taken)).collect();
+        let names = vars.names.iter().map(|n| fresh(&n.as_str(), taken)).collect();
         Frame { names, bound: vec![false; vars.len()] }
     }
 }
@@ -80,7 +80,7 @@ impl Writer<'_> {
     /// A constant: a symbol with an HDDL name.
     pub fn constant(&mut self, c: &Value, at: Span) -> String {
         match c {
-            Value::Sym(s) if is_hddl_name(s.as_str()) => {
+            Value::Sym(s) if is_hddl_name(&s.as_str()) => {
                 self.constants.insert(s.to_string());
                 s.to_string()
             }

@@ -159,7 +159,7 @@ fn branch(w: &mut Writer<'_>, names: &HddlNames, m: usize, b: usize) -> String {
         let mut local = head_frame.clone();
         for v in 0..local.names.len() {
             if !local.bound[v] {
-                local.names[v] = cond::fresh(method.vars.names[v].as_str(), &mut taken);
+                local.names[v] = cond::fresh(&method.vars.names[v].as_str(), &mut taken);
             }
         }
         let text = w.cond(&earlier.pre, &mut local, method.span);
@@ -295,7 +295,7 @@ fn check_names(domain: &Domain, names: &HddlNames, stated: &[bool], errors: &mut
         });
     }
     for (p, pred) in domain.predicates.iter().enumerate() {
-        if (domain.axioms_of[p].is_empty() || stated[p]) && !is_hddl_name(pred.name.as_str()) {
+        if (domain.axioms_of[p].is_empty() || stated[p]) && !is_hddl_name(&pred.name.as_str()) {
             let span = domain.axioms_of[p].first().map_or(Span::default(), |a| domain.axioms[a.index()].span);
             errors.push(ExportError::NotAName { what: "the predicate", name: pred.name.to_string(), span });
         }
@@ -355,8 +355,8 @@ fn problem(
     let mut errors = Vec::new();
     let mut objects: BTreeSet<String> = BTreeSet::new();
     let mut name = |v: &Value, errors: &mut Vec<ExportError>| match v {
-        Value::Sym(s) if is_hddl_name(s.as_str()) => {
-            if !constants.contains(s.as_str()) {
+        Value::Sym(s) if is_hddl_name(&s.as_str()) => {
+            if !constants.contains(&*s.as_str()) {
                 objects.insert(s.to_string());
             }
             s.to_string()
