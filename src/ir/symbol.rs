@@ -157,6 +157,11 @@ impl Symbol {
         TABLE.read().unwrap_or_else(|e| e.into_inner()).len()
     }
 
+    /// Whether the process-wide table holds a name (a scope's names are not in it).
+    pub fn is_global(name: &str) -> bool {
+        TABLE.read().unwrap_or_else(|e| e.into_inner()).contains(name)
+    }
+
     /// Opens a scope on this thread (see [`SymbolScope`]).
     pub fn scope() -> SymbolScope {
         SCOPE.with(|s| {
@@ -216,7 +221,6 @@ mod tests {
     #[test]
     fn a_scope_keeps_new_names_to_itself_and_forgets_them() {
         let known = Symbol::intern("scope-test-known");
-        let before = Symbol::interned();
         let (inside, again) = {
             let _scope = Symbol::scope();
             let inside = Symbol::intern("scope-test-new");
@@ -226,7 +230,7 @@ mod tests {
             (inside, Symbol::intern("scope-test-new"))
         };
         assert_eq!(inside, again);
-        assert_eq!(Symbol::interned(), before);
+        assert!(!Symbol::is_global("scope-test-new"));
         assert_eq!(&*inside.as_str(), "<dropped symbol>");
         let _next = Symbol::scope();
         assert_ne!(Symbol::intern("scope-test-new"), inside, "a later scope does not revive it");
