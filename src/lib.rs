@@ -14,6 +14,8 @@ pub mod ir;
 pub mod json;
 pub mod lisp;
 pub mod logic;
+#[cfg(feature = "lsp")]
+pub mod lsp;
 pub mod output;
 pub mod pipeline;
 pub mod planner;

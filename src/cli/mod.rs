@@ -10,6 +10,7 @@ mod fmt;
 mod generate;
 mod hooks;
 mod imitate;
+mod lsp;
 mod plan;
 mod recognize;
 mod verify;
@@ -52,6 +53,8 @@ enum Command {
     Hooks(hooks::HooksCmd),
     /// Imitate a demonstration in a new scene: explain it, match its objects, plan.
     Imitate(imitate::Imitate),
+    /// Serve the Language Server Protocol over stdio (for editors).
+    Lsp(lsp::Lsp),
     /// Add the skill a demonstration shows to a domain as a new method.
     Learn(imitate::Learn),
     /// Print a SMILE demonstration's initial scene, or a random new scene like it (--seed).
@@ -93,6 +96,7 @@ impl Cli {
             Command::Hooks(c) => c.run(),
             Command::Imitate(c) => c.run(),
             Command::Learn(c) => c.run(),
+            Command::Lsp(c) => c.run(),
             Command::Scene(c) => c.run(),
             Command::Verify(c) => c.run(),
         }

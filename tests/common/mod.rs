@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod demos;
+pub mod lsp;
 pub mod roundtrip;
 pub mod trials;
 pub mod validate;

@@ -1,0 +1,149 @@
+//! An in-process client for `htnc::lsp::serve` over an `lsp_server::Connection` pair.
+
+use std::path::{Path, PathBuf};
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+use lsp_server::{Connection, Message, Notification, Request, RequestId};
+use serde_json::{Value, json};
+
+/// A server on its own thread and the client end of its connection.
+pub struct TestServer {
+    client: Connection,
+    thread: Option<JoinHandle<()>>,
+    next: i32,
+    /// The folder served, and its URI.
+    pub root: PathBuf,
+    pub root_uri: String,
+    /// Every `publishDiagnostics` received, in order.
+    pub published: Vec<Value>,
+}
+
+/// The `file:` URI of a path (ASCII paths only, as the scratch folders are).
+pub fn uri(path: &Path) -> String {
+    format!("file://{}", path.display())
+}
+
+impl TestServer {
+    /// Starts a server on `root` and completes the handshake.
+    pub fn start(root: &Path) -> TestServer {
+        let (server, client) = Connection::memory();
+        let thread = std::thread::spawn(move || {
+            htnc::lsp::serve(&server, htnc::Hooks::builtin()).expect("the server stops cleanly");
+        });
+        let root_uri = uri(root);
+        let mut s = TestServer {
+            client,
+            thread: Some(thread),
+            next: 0,
+            root: root.to_path_buf(),
+            root_uri,
+            published: Vec::new(),
+        };
+        let init = json!({
+            "processId": null,
+            "rootUri": s.root_uri,
+            "capabilities": {},
+            "workspaceFolders": [{ "uri": s.root_uri, "name": "root" }],
+        });
+        let caps = s.request("initialize", init);
+        assert!(caps["capabilities"]["hoverProvider"] == true, "{caps}");
+        s.notify("initialized", json!({}));
+        s
+    }
+
+    /// Sends a request and waits for its response: the result, or `{"error": …}`.
+    pub fn request(&mut self, method: &str, params: Value) -> Value {
+        self.next += 1;
+        let id = RequestId::from(self.next);
+        let request = Request::new(id.clone(), method.to_string(), params);
+        self.client.sender.send(Message::Request(request)).expect("send");
+        loop {
+            match self.receive() {
+                Message::Response(r) if r.id == id => {
+                    return match r.response_result {
+                        Err(e) => json!({ "error": e.message }),
+                        Ok(v) => v,
+                    };
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// Sends a notification.
+    pub fn notify(&mut self, method: &str, params: Value) {
+        let n = Notification::new(method.to_string(), params);
+        self.client.sender.send(Message::Notification(n)).expect("send");
+    }
+
+    fn receive(&mut self) -> Message {
+        let message = self.client.receiver.recv_timeout(Duration::from_secs(60)).expect("the server answers");
+        if let Message::Notification(n) = &message
+            && n.method == "textDocument/publishDiagnostics"
+        {
+            self.published.push(n.params.clone());
+        }
+        message
+    }
+
+    /// The diagnostics published for a URI after the last `mark`, waiting for them.
+    pub fn diagnostics(&mut self, uri: &str, after: usize) -> Vec<Value> {
+        loop {
+            if let Some(p) = self.published[after.min(self.published.len())..].iter().rev().find(|p| p["uri"] == uri) {
+                return p["diagnostics"].as_array().cloned().unwrap_or_default();
+            }
+            self.receive();
+        }
+    }
+
+    /// Opens a document with this text.
+    pub fn open(&mut self, uri: &str, text: &str) -> usize {
+        let mark = self.published.len();
+        let doc = json!({ "uri": uri, "languageId": "htn", "version": 1, "text": text });
+        self.notify("textDocument/didOpen", json!({ "textDocument": doc }));
+        mark
+    }
+
+    /// Replaces a range of an open document.
+    pub fn edit(&mut self, uri: &str, version: i32, range: Value, text: &str) -> usize {
+        let mark = self.published.len();
+        let change = json!({ "range": range, "text": text });
+        self.notify(
+            "textDocument/didChange",
+            json!({ "textDocument": { "uri": uri, "version": version }, "contentChanges": [change] }),
+        );
+        mark
+    }
+
+    /// Replaces the root URI in a value with `ROOT`, for snapshots.
+    pub fn redact(&self, v: &Value) -> Value {
+        serde_json::from_str(&v.to_string().replace(&self.root_uri, "ROOT")).expect("JSON")
+    }
+}
+
+impl Drop for TestServer {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            return;
+        }
+        self.request("shutdown", Value::Null);
+        self.notify("exit", Value::Null);
+        if let Some(t) = self.thread.take() {
+            t.join().expect("the server thread ends");
+        }
+    }
+}
+
+/// A position `{line, character}` (0-based).
+pub fn at(line: u32, character: u32) -> Value {
+    json!({ "line": line, "character": character })
+}
+
+/// The position of the `nth` occurrence (0-based) of `needle` in `text`, plus `plus` columns.
+pub fn find(text: &str, needle: &str, nth: usize, plus: u32) -> Value {
+    let offset = text.match_indices(needle).nth(nth).unwrap_or_else(|| panic!("{needle} #{nth}")).0;
+    let line = text[..offset].matches('\n').count() as u32;
+    let column = text[..offset].rfind('\n').map_or(offset, |nl| offset - nl - 1) as u32;
+    at(line, column + plus)
+}
