@@ -63,11 +63,30 @@ fn emacs_keywords() -> BTreeSet<String> {
     words
 }
 
+/// The keywords the language server's semantic tokens colour (`KEYWORDS` and `LOGICAL`).
+fn lsp_keywords() -> BTreeSet<String> {
+    let source = read("src/lsp/tokens.rs");
+    let mut words = BTreeSet::new();
+    for name in ["KEYWORDS", "LOGICAL"] {
+        let at = source.find(&format!("const {name}: &[&str] =")).unwrap_or_else(|| panic!("{name}"));
+        let list = &source[at..];
+        let list = &list[list.find("&[\"").expect("list")..list.find("];").expect("end")];
+        words.extend(list.split('"').skip(1).step_by(2).map(str::to_string));
+    }
+    words
+}
+
 #[test]
 fn every_editor_highlights_the_reader_keywords() {
     let reader = reader_keywords();
     assert!(reader.contains(":method") && reader.contains("imply"), "reader keywords: {reader:?}");
-    for (editor, words) in [("VS Code", textmate_keywords()), ("Vim", vim_keywords()), ("Emacs", emacs_keywords())] {
+    let editors = [
+        ("VS Code", textmate_keywords()),
+        ("Vim", vim_keywords()),
+        ("Emacs", emacs_keywords()),
+        ("htnc lsp", lsp_keywords()),
+    ];
+    for (editor, words) in editors {
         assert_eq!(words, reader, "{editor} highlights other words than the reader knows");
     }
 }
@@ -79,6 +98,14 @@ fn the_vscode_extension_points_at_its_files() {
     assert_eq!(language["extensions"][0], ".htn");
     let grammar = &package["contributes"]["grammars"][0];
     assert_eq!(grammar["scopeName"], "source.htn");
+    // The language client: started for .htn files, with the executable as a setting.
+    assert_eq!(package["activationEvents"][0], "onLanguage:htn");
+    assert_eq!(package["contributes"]["configuration"]["properties"]["htnc.path"]["default"], "htnc");
+    let main = package["main"].as_str().expect("main");
+    assert_eq!(main, "./out/extension.js");
+    let client = read("editors/vscode/src/extension.ts");
+    assert!(client.contains("\"htnc.path\"") || client.contains("get<string>(\"path\""), "{client}");
+    assert!(client.contains("args: [\"lsp\"]"));
     for file in [&language["configuration"], &grammar["path"]] {
         let file = file.as_str().expect("a path");
         let text = read(&format!("editors/vscode/{}", file.trim_start_matches("./")));
