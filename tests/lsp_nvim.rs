@@ -37,11 +37,16 @@ fn neovim_shows_the_diagnostics_a_hover_and_a_definition() {
         .current_dir(&dir)
         .output()
         .expect("run nvim");
-    let text = std::fs::read_to_string(&out)
-        .unwrap_or_else(|e| panic!("no output ({e}): {}{}", String::from_utf8_lossy(&run.stdout), String::from_utf8_lossy(&run.stderr)));
+    let text = std::fs::read_to_string(&out).unwrap_or_else(|e| {
+        panic!("no output ({e}): {}{}", String::from_utf8_lossy(&run.stdout), String::from_utf8_lossy(&run.stderr))
+    });
     let v: Value = serde_json::from_str(&text).expect("JSON");
     assert_eq!(v["published"], true, "{v}");
-    let unknown = v["diagnostics"].as_array().expect("diagnostics").iter().find(|d| d["message"].as_str().is_some_and(|m| m.contains("!wlak")));
+    let unknown = v["diagnostics"]
+        .as_array()
+        .expect("diagnostics")
+        .iter()
+        .find(|d| d["message"].as_str().is_some_and(|m| m.contains("!wlak")));
     let unknown = unknown.unwrap_or_else(|| panic!("the typo is reported: {v}"));
     assert_eq!((&unknown["line"], &unknown["col"]), (&Value::from(3), &Value::from(32)), "{unknown}");
     assert!(unknown["message"].as_str().expect("message").contains("did you mean `!walk`?"));
