@@ -109,6 +109,7 @@ fn definitions_and_references_cross_files_and_stay_in_a_variables_clause() {
     let problem = text(&dir, "blocks-problem.htn");
     // `move` in the problem file goes to its method in the domain.
     let def = s.request("textDocument/definition", doc(&p, find(&problem, "(move a b)", 0, 1)));
+    insta::assert_json_snapshot!("lsp_definition_move", s.redact(&def));
     assert_eq!(def.as_array().map(Vec::len), Some(1), "{def}");
     assert_eq!(def[0]["uri"], b);
     assert_eq!(def[0]["range"]["start"], find(&blocks, "(move ?b ?dest)", 0, 1));
@@ -143,6 +144,7 @@ fn rename_changes_every_file_and_refuses_collisions() {
     let mut params = doc(&b, position.clone());
     params["newName"] = json!("relocate");
     let edit = s.request("textDocument/rename", params.clone());
+    insta::assert_json_snapshot!("lsp_rename_move", s.redact(&edit));
     let changes = edit["changes"].as_object().expect("changes");
     assert_eq!(changes.len(), 2, "{edit}");
     assert_eq!(changes[&p].as_array().map(Vec::len), Some(2));
@@ -194,7 +196,9 @@ fn completion_offers_tasks_predicates_hooks_variables_and_keywords_by_place() {
         v.as_array().expect("items").iter().map(|i| i["label"].as_str().expect("label").to_string()).collect()
     };
     s.open(&u, &source);
-    let tasks = labels(&s.request("textDocument/completion", doc(&u, find(&source, "((get-c ", 0, 7))));
+    let completion = s.request("textDocument/completion", doc(&u, find(&source, "((get-c ", 0, 7)));
+    insta::assert_json_snapshot!("lsp_completion_subtask", labels(&completion));
+    let tasks = labels(&completion);
     assert!(tasks.contains(&"get-clear".to_string()) && tasks.contains(&"!stack".to_string()), "{tasks:?}");
     assert!(!tasks.contains(&"ontable".to_string()));
     let literal = labels(&s.request("textDocument/completion", doc(&u, find(&source, "((on ?x ?y))", 0, 2))));
@@ -231,6 +235,7 @@ fn semantic_tokens_come_from_the_reader() {
     s.open(&u, source);
     let tokens = s.request("textDocument/semanticTokens/full", json!({ "textDocument": { "uri": u } }));
     let all = decoded(source, &tokens);
+    insta::assert_json_snapshot!("lsp_semantic_tokens", all);
     let of = |t: &str| all.iter().find(|x| x.2 == t).unwrap_or_else(|| panic!("{t}: {all:?}")).clone();
     let legend = ["comment", "string", "number", "keyword", "operator", "parameter", "function", "property", "macro"];
     let kind = |t: &str| legend[of(t).3 as usize];
@@ -255,6 +260,7 @@ fn formatting_returns_the_canonical_layout_and_refuses_broken_files() {
         "textDocument/formatting",
         json!({ "textDocument": { "uri": u }, "options": { "tabSize": 2, "insertSpaces": true } }),
     );
+    insta::assert_json_snapshot!("lsp_formatting", edits);
     assert_eq!(edits[0]["newText"], htnc::syntax::format::format(messy));
     let b = uri(&dir.join("broken.htn"));
     s.open(&b, "(defdomain d ((:operator (!a) () () ())");
@@ -283,5 +289,23 @@ fn names_typed_while_editing_do_not_grow_the_symbol_table() {
     s.request("textDocument/hover", doc(&u, at(0, 0)));
     let kept: Vec<String> = (0..300).map(|i| format!("m{i}")).filter(|n| htnc::ir::Symbol::is_global(n)).collect();
     assert!(kept.is_empty(), "interned for good: {kept:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn files_changed_on_disk_are_read_again_unless_open() {
+    let (dir, mut s) = workspace("watched");
+    let path = dir.join("more-problems.htn");
+    std::fs::write(&path, "(defproblem more blocks ((ontable a)) ((mvoe a b)))\n").expect("write");
+    let u = uri(&path);
+    let mark = s.published.len();
+    s.notify("workspace/didChangeWatchedFiles", json!({ "changes": [{ "uri": u, "type": 1 }] }));
+    let d = s.diagnostics(&u, mark);
+    assert!(d.iter().any(|d| d["code"] == "htnc::check::unknown_task"), "{d:?}");
+    std::fs::remove_file(&path).expect("remove");
+    let mark = s.published.len();
+    s.notify("workspace/didChangeWatchedFiles", json!({ "changes": [{ "uri": u, "type": 3 }] }));
+    let cleared = s.diagnostics(&u, mark);
+    assert!(cleared.is_empty(), "a deleted file's diagnostics are cleared: {cleared:?}");
     std::fs::remove_dir_all(&dir).ok();
 }

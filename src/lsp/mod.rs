@@ -158,6 +158,12 @@ impl Server<'_> {
                     Err(_) => Vec::new(),
                 }
             }
+            note::DidChangeWatchedFiles::METHOD => {
+                match n.extract::<lsp_types::DidChangeWatchedFilesParams>(note::DidChangeWatchedFiles::METHOD) {
+                    Ok(p) => p.changes.into_iter().flat_map(|c| self.ws.on_disk(c.uri)).collect(),
+                    Err(_) => Vec::new(),
+                }
+            }
             _ => Vec::new(),
         };
         self.publish(&changed)

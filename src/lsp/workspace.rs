@@ -118,6 +118,15 @@ impl Workspace {
         }
     }
 
+    /// A file changed, appeared or went away on disk (the client watches the workspace): an
+    /// open document keeps the editor's text, another is read again or forgotten.
+    pub fn on_disk(&mut self, uri: Uri) -> Vec<Uri> {
+        if self.file(&uri).is_some_and(|f| f.version.is_some()) || !uri.as_str().ends_with(".htn") {
+            return Vec::new();
+        }
+        self.close(&uri)
+    }
+
     /// Applies an editor's changes (whole texts, or ranges replaced in order).
     pub fn change(&mut self, uri: Uri, version: i32, changes: &[TextDocumentContentChangeEvent]) -> Vec<Uri> {
         let mut text = self.file(&uri).map(|f| f.source.text.to_string()).unwrap_or_default();

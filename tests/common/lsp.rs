@@ -49,6 +49,8 @@ impl TestServer {
         let caps = s.request("initialize", init);
         assert!(caps["capabilities"]["hoverProvider"] == true, "{caps}");
         s.notify("initialized", json!({}));
+        // The workspace is read once the handshake is over: let it finish first.
+        s.sync();
         s
     }
 
@@ -87,14 +89,19 @@ impl TestServer {
         message
     }
 
-    /// The diagnostics published for a URI after the last `mark`, waiting for them.
+    /// Waits until the server has handled everything sent so far: it answers requests in
+    /// order, after publishing what earlier notifications changed.
+    pub fn sync(&mut self) {
+        self.request("textDocument/documentSymbol", json!({ "textDocument": { "uri": "file:///sync.htn" } }));
+    }
+
+    /// The last diagnostics published for a URI since `after` (a count of publications), once
+    /// the server has caught up.
     pub fn diagnostics(&mut self, uri: &str, after: usize) -> Vec<Value> {
-        loop {
-            if let Some(p) = self.published[after.min(self.published.len())..].iter().rev().find(|p| p["uri"] == uri) {
-                return p["diagnostics"].as_array().cloned().unwrap_or_default();
-            }
-            self.receive();
-        }
+        self.sync();
+        let p = self.published[after.min(self.published.len())..].iter().rev().find(|p| p["uri"] == uri);
+        let p = p.unwrap_or_else(|| panic!("no diagnostics published for {uri}"));
+        p["diagnostics"].as_array().cloned().unwrap_or_default()
     }
 
     /// Opens a document with this text.
@@ -116,9 +123,21 @@ impl TestServer {
         mark
     }
 
-    /// Replaces the root URI in a value with `ROOT`, for snapshots.
+    /// Replaces the root URI in a value with `ROOT` and sorts its objects' keys (a workspace
+    /// edit's files are a hash map), for snapshots.
     pub fn redact(&self, v: &Value) -> Value {
-        serde_json::from_str(&v.to_string().replace(&self.root_uri, "ROOT")).expect("JSON")
+        fn sorted(v: Value) -> Value {
+            match v {
+                Value::Object(map) => {
+                    let mut entries: Vec<(String, Value)> = map.into_iter().collect();
+                    entries.sort_by(|a, b| a.0.cmp(&b.0));
+                    Value::Object(entries.into_iter().map(|(k, v)| (k, sorted(v))).collect())
+                }
+                Value::Array(items) => Value::Array(items.into_iter().map(sorted).collect()),
+                other => other,
+            }
+        }
+        sorted(serde_json::from_str(&v.to_string().replace(&self.root_uri, "ROOT")).expect("JSON"))
     }
 }
 
