@@ -20,6 +20,9 @@ use crate::logic::{Env, EvalError, Evaluator, Flow, State, Stop, effects_in};
 pub const MAX_STEPS: u64 = 2_000;
 /// Reductions nested deeper than this are not followed.
 pub const MAX_DEPTH: usize = 256;
+/// How many times one unfinished node with unknown arguments may stand on one chain of
+/// partial derivations (a ground one, once).
+pub const SPINE_REPEATS: usize = 2;
 
 /// Whether and how an unfinished node's remaining subtasks can be done.
 #[derive(Clone, Debug, PartialEq)]
@@ -118,8 +121,13 @@ fn spines<'t>(
     crate::stack::deep(|| {
         for d in table.node(node).derivations.iter() {
             let last = *d.children.last().expect("an unfinished node observes a child");
-            // A chain of single-child derivations may lead back to a node: no tree repeats one.
-            if spine.iter().any(|&(n, _)| n == last) {
+            // A chain of single-child derivations may lead back to a node. For a ground node
+            // that is a cycle; but a node whose arguments the observations leave open stands
+            // for several intentions, and one may nest in another (the `get-to` of a crew
+            // inside the `get-to` of the cargo it loads), so such a node may recur, once.
+            let seen = spine.iter().filter(|&&(n, _)| n == last).count();
+            let open = table.node(last).intention.args.iter().any(Option::is_none);
+            if seen >= if open { SPINE_REPEATS } else { 1 } {
                 continue;
             }
             spine.push((node, d));
