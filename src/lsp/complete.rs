@@ -134,7 +134,8 @@ fn context(text: &str, word: &str) -> Context {
     }
     // The index of the cursor's element in each open list.
     let index = |items: &[Sexp], depth: usize| {
-        if depth + 1 < path.len() { items.len() - 1 } else { items.len() - usize::from(!word.is_empty()) }
+        let last = if depth + 1 < path.len() { 1 } else { usize::from(!word.is_empty()) };
+        items.len().saturating_sub(last)
     };
     let head = |items: &[Sexp]| items.first().and_then(Sexp::as_symbol).map(str::to_string);
     let Some(top) = path.first() else { return Context::Form };
@@ -219,5 +220,7 @@ mod tests {
         assert_eq!(context("(defproblem p d ((", ""), Context::Effect);
         assert_eq!(context("(", ""), Context::Form);
         assert_eq!(context("(defdomain d ((:method (m ?x) ((p ?x)) ((a b", "b"), Context::Argument);
+        // A word the reader does not take as an element (an unterminated string) is no trouble.
+        assert_eq!(context("(defdomain d ((:method (m ?x) ((\"ab", "ab"), Context::Literal);
     }
 }

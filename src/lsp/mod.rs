@@ -70,7 +70,14 @@ pub fn serve(connection: &Connection, hooks: Hooks) -> Result<(), ServeError> {
                 if connection.handle_shutdown(&request)? {
                     return Ok(());
                 }
-                let response = server.request(request);
+                // A request only reads the analysis: a bug in one answer must not take the
+                // editor's server down with it.
+                let id = request.id.clone();
+                let response = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| server.request(request)))
+                    .unwrap_or_else(|_| {
+                        let message = "htnc lsp: internal error answering this request (a bug: please report it)";
+                        Response::new_err(id, lsp_server::ErrorCode::InternalError as i32, message.to_string())
+                    });
                 server.send(Message::Response(response))?;
             }
             Message::Notification(n) => server.notification(n)?,
