@@ -83,60 +83,42 @@ impl Tree {
     /// The lists of the token stream. A stray `)` is dropped and an unclosed list closed at the
     /// end: the caller formats only texts the reader accepts, where neither happens.
     fn read(text: &str) -> Tree {
-        let mut stack: Vec<Vec<Item>> = vec![Vec::new()];
+        // The lists still open, each with whether a blank line came before its `(`.
+        let mut open: Vec<(Vec<Item>, bool)> = vec![(Vec::new(), false)];
         let mut previous: Option<Token> = None;
         for token in tokens(text) {
             let gap = &text[previous.map_or(0, |t| t.span.end as usize)..token.span.start as usize];
             let blank_before = gap.matches('\n').count() >= 2;
+            let same_line = previous.is_some() && !gap.contains('\n');
+            previous = Some(token);
             let elem = match token.kind {
                 TokenKind::Open => {
-                    stack.push(Vec::new());
-                    previous = Some(token);
-                    pending_blank(&mut stack, blank_before);
+                    open.push((Vec::new(), blank_before));
                     continue;
                 }
+                TokenKind::Close if open.len() == 1 => continue,
                 TokenKind::Close => {
-                    previous = Some(token);
-                    if stack.len() == 1 {
-                        continue;
-                    }
-                    let (items, blank) = close(&mut stack);
-                    push(&mut stack, Item { elem: Elem::List(items), blank_before: blank });
+                    let (items, blank_before) = open.pop().unwrap_or_default();
+                    push(&mut open, Item { elem: Elem::List(items), blank_before });
                     continue;
                 }
-                kind if kind.is_comment() => Elem::Comment {
-                    span: token.span,
-                    trailing: previous.is_some() && !gap.contains('\n'),
-                    line: kind == TokenKind::LineComment,
-                },
+                kind if kind.is_comment() => {
+                    Elem::Comment { span: token.span, trailing: same_line, line: kind == TokenKind::LineComment }
+                }
                 kind => Elem::Atom(token.span, kind),
             };
-            previous = Some(token);
-            push(&mut stack, Item { elem, blank_before });
+            push(&mut open, Item { elem, blank_before });
         }
-        while stack.len() > 1 {
-            let (items, blank) = close(&mut stack);
-            push(&mut stack, Item { elem: Elem::List(items), blank_before: blank });
+        while open.len() > 1 {
+            let (items, blank_before) = open.pop().unwrap_or_default();
+            push(&mut open, Item { elem: Elem::List(items), blank_before });
         }
-        Tree { items: stack.pop().unwrap_or_default() }
+        Tree { items: open.pop().map(|(items, _)| items).unwrap_or_default() }
     }
 }
 
-/// An open list starts with a marker item holding the blank line before it; `close` takes it.
-fn pending_blank(stack: &mut [Vec<Item>], blank_before: bool) {
-    if let Some(top) = stack.last_mut() {
-        top.push(Item { elem: Elem::Atom(Span::default(), TokenKind::Open), blank_before });
-    }
-}
-
-fn close(stack: &mut Vec<Vec<Item>>) -> (Vec<Item>, bool) {
-    let mut items = stack.pop().unwrap_or_default();
-    let marker = items.remove(0);
-    (items, marker.blank_before)
-}
-
-fn push(stack: &mut [Vec<Item>], item: Item) {
-    if let Some(top) = stack.last_mut() {
+fn push(open: &mut [(Vec<Item>, bool)], item: Item) {
+    if let Some((top, _)) = open.last_mut() {
         top.push(item);
     }
 }
