@@ -9,7 +9,6 @@ use lsp_types::{
 };
 
 use super::index::NameKind;
-use super::navigate::group;
 use super::workspace::{File, Workspace};
 use crate::source::{Source, Span};
 use crate::syntax::{Sexp, SexpKind, parse_sexps};
@@ -93,7 +92,8 @@ pub(super) fn completion(ws: &Workspace, p: &CompletionParams) -> Option<Complet
 
 /// The names of a kind in the file's group, sorted, each once.
 fn defined(ws: &Workspace, file: &File, kind: NameKind) -> Vec<String> {
-    let mut names: Vec<String> = group(ws, file)
+    let mut names: Vec<String> = ws
+        .group(file)
         .iter()
         .flat_map(|f| f.index.occurrences.iter())
         .filter(|o| o.kind == kind)

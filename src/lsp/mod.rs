@@ -147,30 +147,22 @@ impl Server<'_> {
 
     fn notification(&mut self, n: Notification) -> Result<(), ServeError> {
         let changed = match n.method.as_str() {
-            note::DidOpenTextDocument::METHOD => {
-                match n.extract::<lsp_types::DidOpenTextDocumentParams>(note::DidOpenTextDocument::METHOD) {
-                    Ok(p) => self.ws.set(p.text_document.uri, p.text_document.text, Some(p.text_document.version)),
-                    Err(_) => Vec::new(),
-                }
-            }
-            note::DidChangeTextDocument::METHOD => {
-                match n.extract::<lsp_types::DidChangeTextDocumentParams>(note::DidChangeTextDocument::METHOD) {
-                    Ok(p) => self.ws.change(p.text_document.uri, p.text_document.version, &p.content_changes),
-                    Err(_) => Vec::new(),
-                }
-            }
-            note::DidCloseTextDocument::METHOD => {
-                match n.extract::<lsp_types::DidCloseTextDocumentParams>(note::DidCloseTextDocument::METHOD) {
-                    Ok(p) => self.ws.close(&p.text_document.uri),
-                    Err(_) => Vec::new(),
-                }
-            }
-            note::DidChangeWatchedFiles::METHOD => {
-                match n.extract::<lsp_types::DidChangeWatchedFilesParams>(note::DidChangeWatchedFiles::METHOD) {
-                    Ok(p) => p.changes.into_iter().flat_map(|c| self.ws.on_disk(c.uri)).collect(),
-                    Err(_) => Vec::new(),
-                }
-            }
+            note::DidOpenTextDocument::METHOD => match params::<note::DidOpenTextDocument>(n) {
+                Some(p) => self.ws.set(p.text_document.uri, p.text_document.text, Some(p.text_document.version)),
+                None => Vec::new(),
+            },
+            note::DidChangeTextDocument::METHOD => match params::<note::DidChangeTextDocument>(n) {
+                Some(p) => self.ws.change(p.text_document.uri, p.text_document.version, &p.content_changes),
+                None => Vec::new(),
+            },
+            note::DidCloseTextDocument::METHOD => match params::<note::DidCloseTextDocument>(n) {
+                Some(p) => self.ws.close(&p.text_document.uri),
+                None => Vec::new(),
+            },
+            note::DidChangeWatchedFiles::METHOD => match params::<note::DidChangeWatchedFiles>(n) {
+                Some(p) => p.changes.into_iter().flat_map(|c| self.ws.on_disk(c.uri)).collect(),
+                None => Vec::new(),
+            },
             _ => Vec::new(),
         };
         self.publish(&changed)
@@ -206,6 +198,11 @@ impl Server<'_> {
             Err(f) => Response::new_err(id, f.code, f.message),
         }
     }
+}
+
+/// A notification's parameters; a malformed one is ignored, as the protocol asks.
+fn params<N: lsp_types::notification::Notification>(n: Notification) -> Option<N::Params> {
+    n.extract(N::METHOD).ok()
 }
 
 /// Reads a request's parameters, runs the handler and serialises its result.

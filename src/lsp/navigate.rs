@@ -17,22 +17,10 @@ pub(super) fn at<'w>(ws: &'w Workspace, p: &TextDocumentPositionParams) -> Optio
     Some((file, occurrence))
 }
 
-/// The files checked with this one (itself first).
-pub(super) fn group<'w>(ws: &'w Workspace, file: &File) -> Vec<&'w File> {
-    let keys = ws.group_of(file.uri.as_str());
-    let mut files: Vec<&File> = Vec::with_capacity(keys.len());
-    for k in keys {
-        if let Some(f) = ws.files().find(|f| f.uri.as_str() == k) {
-            files.push(f);
-        }
-    }
-    files
-}
-
 /// Every occurrence of the same name: a task or predicate across the group, a variable in its
 /// clause.
 pub(super) fn same<'w>(ws: &'w Workspace, file: &'w File, o: &Occurrence) -> Vec<(&'w File, &'w Occurrence)> {
-    let files = if o.kind == NameKind::Variable { vec![file] } else { group(ws, file) };
+    let files = if o.kind == NameKind::Variable { vec![file] } else { ws.group(file) };
     let mut out = Vec::new();
     for f in files {
         for x in &f.index.occurrences {
@@ -94,7 +82,7 @@ fn task_hover(ws: &Workspace, file: &File, name: &str) -> String {
     let mut signature = None;
     let mut lines = Vec::new();
     let mut docs = Vec::new();
-    for f in group(ws, file) {
+    for f in ws.group(file) {
         for item in f.ast.domains.iter().flat_map(|d| &d.items) {
             match item {
                 Item::Operator(op) if op.head.name.text == name => {
@@ -147,7 +135,7 @@ fn predicate_hover(ws: &Workspace, file: &File, name: &str) -> String {
     let mut lines = Vec::new();
     let mut docs = Vec::new();
     let mut arity = None;
-    for f in group(ws, file) {
+    for f in ws.group(file) {
         for item in f.ast.domains.iter().flat_map(|d| &d.items) {
             match item {
                 Item::Axiom(ax) if ax.head.name.text == name => {

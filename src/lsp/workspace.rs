@@ -154,8 +154,13 @@ impl Workspace {
         self.files.insert(uri.as_str().to_string(), File { uri, source, lines, ast, index, version, diagnostics });
     }
 
-    /// The files checked together with this one: the domains its problems are for, and the
-    /// problem files for its domains, transitively.
+    /// The files checked together with this one (itself first).
+    pub fn group(&self, file: &File) -> Vec<&File> {
+        self.group_of(file.uri.as_str()).iter().filter_map(|k| self.files.get(k)).collect()
+    }
+
+    /// The keys of the files checked together with this one: the domains its problems are
+    /// for, and the problem files for its domains, transitively.
     pub fn group_of(&self, key: &str) -> Vec<String> {
         let mut group = vec![key.to_string()];
         let mut i = 0;
@@ -192,23 +197,19 @@ impl Workspace {
 
     /// Checks a group of files together and stores each one's diagnostics.
     fn check(&mut self, group: &[String]) {
-        let keys: Vec<&String> = group.iter().filter(|k| self.files.contains_key(*k)).collect();
-        let sources: Vec<Source> = keys.iter().map(|k| self.files[*k].source.clone()).collect();
-        let loaded = {
-            // The names of a check are dropped with it: an edit must not grow the process's
-            // symbol table.
-            let _scope = crate::ir::Symbol::scope();
-            let loaded = crate::load(sources, &self.hooks);
-            let mut per_file: Vec<Vec<Diagnostic>> = vec![Vec::new(); keys.len()];
-            for (i, d) in &loaded.diagnostics {
-                let file = &self.files[keys[*i]];
-                per_file[*i].push(to_lsp(d, file));
-            }
-            per_file
-        };
-        for (k, diagnostics) in keys.into_iter().zip(loaded) {
-            let k = k.clone();
-            if let Some(f) = self.files.get_mut(&k) {
+        let keys: Vec<String> = group.iter().filter(|k| self.files.contains_key(*k)).cloned().collect();
+        let sources: Vec<Source> = keys.iter().map(|k| self.files[k].source.clone()).collect();
+        // The names of a check are dropped with it: an edit must not grow the process's
+        // symbol table.
+        let scope = crate::ir::Symbol::scope();
+        let loaded = crate::load(sources, &self.hooks);
+        let mut per_file: Vec<Vec<Diagnostic>> = vec![Vec::new(); keys.len()];
+        for (i, d) in &loaded.diagnostics {
+            per_file[*i].push(to_lsp(d, &self.files[&keys[*i]]));
+        }
+        drop((loaded, scope));
+        for (k, diagnostics) in keys.iter().zip(per_file) {
+            if let Some(f) = self.files.get_mut(k) {
                 f.diagnostics = diagnostics;
             }
         }
