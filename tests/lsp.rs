@@ -27,6 +27,14 @@ fn doc(uri: &str, position: Value) -> Value {
     json!({ "textDocument": { "uri": uri }, "position": position })
 }
 
+fn references(uri: &str, position: Value, with_definitions: bool) -> Value {
+    json!({ "textDocument": { "uri": uri }, "position": position, "context": { "includeDeclaration": with_definitions } })
+}
+
+fn formatting(uri: &str) -> Value {
+    json!({ "textDocument": { "uri": uri }, "options": { "tabSize": 2, "insertSpaces": true } })
+}
+
 #[test]
 fn diagnostics_follow_the_edits_with_the_use_underlined_and_the_definition_related() {
     let (dir, mut s) = workspace("diagnostics");
@@ -113,18 +121,12 @@ fn definitions_and_references_cross_files_and_stay_in_a_variables_clause() {
     assert_eq!(def.as_array().map(Vec::len), Some(1), "{def}");
     assert_eq!(def[0]["uri"], b);
     assert_eq!(def[0]["range"]["start"], find(&blocks, "(move ?b ?dest)", 0, 1));
-    let refs = s.request(
-        "textDocument/references",
-        json!({ "textDocument": { "uri": b }, "position": find(&blocks, "(move ?b ?dest)", 0, 1), "context": { "includeDeclaration": false } }),
-    );
+    let refs = s.request("textDocument/references", references(&b, find(&blocks, "(move ?b ?dest)", 0, 1), false));
     insta::assert_json_snapshot!("lsp_references_move", s.redact(&refs));
     let files: Vec<&Value> = refs.as_array().expect("refs").iter().map(|r| &r["uri"]).collect();
     assert!(files.contains(&&json!(p)) && files.contains(&&json!(b)), "{refs}");
     // A variable's references are those of its clause only.
-    let var = s.request(
-        "textDocument/references",
-        json!({ "textDocument": { "uri": b }, "position": find(&blocks, "?x)", 0, 1), "context": { "includeDeclaration": true } }),
-    );
+    let var = s.request("textDocument/references", references(&b, find(&blocks, "?x)", 0, 1), true));
     let lines: Vec<u64> =
         var.as_array().expect("refs").iter().map(|r| r["range"]["start"]["line"].as_u64().expect("line")).collect();
     let axiom_line = find(&blocks, "(:- (clear ?x)", 0, 0)["line"].as_u64().expect("line");
@@ -256,18 +258,12 @@ fn formatting_returns_the_canonical_layout_and_refuses_broken_files() {
     let u = uri(&dir.join("messy.htn"));
     let messy = "(defdomain d (   (:operator (!a) () () ())\n\n\n   (:method (m) () ((!a)))))";
     s.open(&u, messy);
-    let edits = s.request(
-        "textDocument/formatting",
-        json!({ "textDocument": { "uri": u }, "options": { "tabSize": 2, "insertSpaces": true } }),
-    );
+    let edits = s.request("textDocument/formatting", formatting(&u));
     insta::assert_json_snapshot!("lsp_formatting", edits);
     assert_eq!(edits[0]["newText"], htnc::syntax::format::format(messy));
     let b = uri(&dir.join("broken.htn"));
     s.open(&b, "(defdomain d ((:operator (!a) () () ())");
-    let refused = s.request(
-        "textDocument/formatting",
-        json!({ "textDocument": { "uri": b }, "options": { "tabSize": 2, "insertSpaces": true } }),
-    );
+    let refused = s.request("textDocument/formatting", formatting(&b));
     assert!(refused["error"].as_str().expect("refused").contains("syntax error"), "{refused}");
     std::fs::remove_dir_all(&dir).ok();
 }
