@@ -31,6 +31,16 @@ pub struct Step {
     pub next: u32,
 }
 
+/// Which subtasks of its branch an entry's children are: the kept ones in order, and the
+/// elided ones in the order of `CauseEntry::elided`.
+#[derive(Clone, Debug)]
+pub struct EntrySubtasks {
+    /// The subtask each kept child is.
+    pub kept: Box<[usize]>,
+    /// The subtask each elided child is.
+    pub elided: Box<[usize]>,
+}
+
 /// A set of tasks, one bit per task id.
 type TaskSet = Box<[u64]>;
 
@@ -51,6 +61,9 @@ fn union(into: &mut [u64], other: &[u64]) -> bool {
 struct TrieNode {
     steps: Vec<Step>,
     entries: Vec<u32>,
+    /// The entries at or below this node: the ways a parent may go on after these children
+    /// (`explain --prefix`), one per partial tree they make (see `Interleaving::build`).
+    under: Vec<u32>,
     /// The actions that may stand in a gap of a parent of some entry at or below this node.
     fill: TaskSet,
 }
@@ -67,9 +80,9 @@ pub struct Interleaving {
 }
 
 impl Interleaving {
-    /// The index, for a domain with some partially ordered branch; `kept` says, per entry,
-    /// which subtask of its branch each kept child is.
-    pub fn build(domain: &Domain, entries: &[CauseEntry], kept: &[Box<[usize]>]) -> Option<Interleaving> {
+    /// The index, for a domain with some partially ordered branch; `subtasks` says, per
+    /// entry, which subtask of its branch each child is.
+    pub fn build(domain: &Domain, entries: &[CauseEntry], subtasks: &[EntrySubtasks]) -> Option<Interleaving> {
         let partial = domain.methods.iter().flat_map(|m| &m.branches).any(|b| b.subtasks.total_order().is_none());
         if !partial {
             return None;
@@ -87,7 +100,7 @@ impl Interleaving {
             let Some((_, precedence)) = &order else { continue };
             let mut at = 0usize;
             for (m, child) in e.children.iter().enumerate() {
-                let after = immediate_predecessors(precedence, &kept[id], m);
+                let after = immediate_predecessors(precedence, &subtasks[id].kept, m);
                 let found = trie[at].steps.iter().find(|s| s.task == child.task && s.after == after).map(|s| s.next);
                 at = match found {
                     Some(next) => next as usize,
@@ -98,6 +111,13 @@ impl Interleaving {
                         next as usize
                     }
                 };
+                // Entries of one branch that agree on the subtasks observed so far, and on which
+                // were observed empty among them, make the same partial tree: the rest is
+                // still to do, in whatever order.
+                let same = |o: &u32| same_so_far(entries, subtasks, *o as usize, id, m + 1);
+                if !trie[at].under.iter().any(same) {
+                    trie[at].under.push(id as u32);
+                }
             }
             trie[at].entries.push(id as u32);
         }
@@ -132,6 +152,11 @@ impl Interleaving {
         &self.trie[at as usize].entries
     }
 
+    /// The entries whose kept children start with the steps to this node, in declaration order.
+    pub fn entries_under(&self, at: u32) -> &[u32] {
+        &self.trie[at as usize].under
+    }
+
     /// Whether an action of this task may stand in a gap of a parent of an entry at or below
     /// this node.
     pub fn may_fill_below(&self, at: u32, action: TaskId) -> bool {
@@ -142,6 +167,21 @@ impl Interleaving {
     pub fn may_fill(&self, task: TaskId, action: TaskId) -> bool {
         contains(&self.fill[task.index()], action)
     }
+}
+
+/// Whether two entries have the same branch, the same first `i` kept subtasks, and the same
+/// elided subtasks, standing in the same places, before the `i`-th kept one.
+fn same_so_far(entries: &[CauseEntry], subtasks: &[EntrySubtasks], a: usize, b: usize, i: usize) -> bool {
+    let (ea, eb) = (&entries[a], &entries[b]);
+    let elided_before = |e: &CauseEntry, s: &EntrySubtasks| {
+        let mut v: SmallVec<[(usize, usize); 4]> =
+            e.elided.iter().zip(s.elided.iter()).filter(|((at, _), _)| *at < i).map(|((at, _), &t)| (t, *at)).collect();
+        v.sort_unstable();
+        v
+    };
+    (ea.method, ea.branch) == (eb.method, eb.branch)
+        && subtasks[a].kept[..i] == subtasks[b].kept[..i]
+        && elided_before(ea, &subtasks[a]) == elided_before(eb, &subtasks[b])
 }
 
 /// The earlier kept children child `m` must follow, without those implied by the others.

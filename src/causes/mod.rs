@@ -234,7 +234,7 @@ pub fn compile(domain: &Domain) -> Compiled {
     let mut by_children: IndexMap<Box<[TaskId]>, Vec<u32>> = IndexMap::new();
     let mut params = Vec::with_capacity(domain.methods.len());
     // Per entry, which subtask of its branch each kept child is.
-    let mut kept_subtasks: Vec<Box<[usize]>> = Vec::new();
+    let mut subtasks: Vec<interleave::EntrySubtasks> = Vec::new();
     for (mi, method) in domain.methods.iter().enumerate() {
         let mid = MethodId(mi as u32);
         let mut per_branch = Vec::new();
@@ -285,9 +285,11 @@ pub fn compile(domain: &Domain) -> Compiled {
                     let mut children = Vec::new();
                     let mut elided = Vec::new();
                     let mut kept = Vec::new();
+                    let mut elided_subtasks = Vec::new();
                     for (i, &t) in order.iter().enumerate() {
                         if elide(i) {
                             elided.push((children.len(), tasks[t].clone()));
+                            elided_subtasks.push(t);
                         } else {
                             children.push(tasks[t].clone());
                             kept.push(t);
@@ -306,7 +308,7 @@ pub fn compile(domain: &Domain) -> Compiled {
                         elided: elided.into(),
                     });
                     by_children.entry(key).or_default().push(id);
-                    kept_subtasks.push(kept.into());
+                    subtasks.push(interleave::EntrySubtasks { kept: kept.into(), elided: elided_subtasks.into() });
                 }
             }
         }
@@ -327,7 +329,7 @@ pub fn compile(domain: &Domain) -> Compiled {
         trie[at].entries.extend_from_slice(ids);
     }
     let max_len = by_children.keys().map(|k| k.len()).max().unwrap_or(0);
-    let interleaving = Interleaving::build(domain, &entries, &kept_subtasks);
+    let interleaving = Interleaving::build(domain, &entries, &subtasks);
     Compiled {
         causes: Causes { entries, by_children, trie, nullable, max_len, params, may_be_unknown, interleaving },
         diagnostics,

@@ -1,8 +1,10 @@
 //! Completing unfinished nodes: whether the subtasks an unfinished covering tree has not yet
 //! done can be done from the state after the last observation, and one plan that does them.
 //!
-//! The subtasks left are those after the observed children along the tree's right edge,
-//! deepest first, with the bindings the observations gave each method's variables; a
+//! The subtasks left are, for each unfinished node of the partial tree, those of its
+//! unfinished children (in the order of their first leaves, each done in turn) and then its
+//! own after its observed children, with the bindings the observations gave each method's
+//! variables; a
 //! parameter nothing has fixed yet (one only a later subtask determines) stays a variable,
 //! shared by every subtask that uses it, and the search binds it. The search is SHOP's ordered
 //! task decomposition (methods in declaration order, the first branch whose precondition holds,
@@ -10,6 +12,9 @@
 
 use std::ops::ControlFlow;
 
+use smallvec::SmallVec;
+
+use super::observations::Observations;
 use super::table::{Derivation, NodeId, Table};
 use crate::causes::{CauseEntry, Causes};
 use crate::deadline::Deadline;
@@ -36,13 +41,13 @@ pub enum Completion {
 }
 
 /// Searches a completion of an unfinished node, trying the partial trees it stands for in
-/// turn until one can be completed. `states` are the observations' states; `objects` the
+/// turn until one can be completed, from the state after the observations; `objects` the
 /// values a parameter nothing has fixed may take (those of the last state's facts).
 pub fn complete(
     domain: &Domain,
     causes: &Causes,
     table: &Table,
-    states: &[State],
+    obs: &Observations,
     objects: &[Value],
     node: NodeId,
     deadline: Deadline,
@@ -58,14 +63,15 @@ pub fn complete(
         checks: Vec::new(),
         deferred: Vec::new(),
         path: Vec::new(),
+        reduced_at: Vec::new(),
     };
-    let last = states.last().expect("a state after the last observation");
+    let last = obs.states.last().expect("a state after the last observation");
     let mut state = last.clone();
     let mut found = None;
     let mut error = None;
-    let cx = Spine { causes, table, states };
-    spines(table, node, &mut Vec::new(), &mut |spine| {
-        match search.spine(&cx, &mut state, spine) {
+    let cx = Spine { causes, table, obs };
+    partial_trees(table, &mut Vec::new(), &mut vec![(node, None)], &mut |levels| {
+        match search.spine(&cx, &mut state, levels) {
             Ok(true) => found = Some(search.actions.clone()),
             Ok(false) => {}
             Err(e) => error = Some(e),
@@ -82,15 +88,29 @@ pub fn complete(
     })
 }
 
-/// What the partial trees of a spine are read from.
+/// What partial trees are read from.
 struct Spine<'d> {
     causes: &'d Causes,
     table: &'d Table,
-    states: &'d [State],
+    obs: &'d Observations,
 }
 
-/// One level of a spine: an unfinished node and the derivation followed.
-type Level<'t> = (NodeId, &'t Derivation);
+impl Spine<'_> {
+    /// The observations before whose state the node at this level may have been reduced:
+    /// the one before its first leaf, or, where other tasks' actions may interleave with it,
+    /// any of those just before that as well.
+    fn reductions(&self, level: &Level<'_>) -> SmallVec<[usize; 4]> {
+        let node = self.table.node(level.0);
+        match &self.causes.interleaving {
+            Some(po) => super::interleave::reduction_points(po, self.obs, node.intention.task, node.start as usize),
+            None => SmallVec::from_slice(&[node.start as usize]),
+        }
+    }
+}
+
+/// One level of a partial tree: an unfinished node, the derivation followed, and which
+/// level's child it is (that level, the child's index); levels come parents first.
+type Level<'t> = (NodeId, &'t Derivation, Option<(usize, usize)>);
 
 /// A precondition to check again once every parameter is bound: the condition, its frame, the
 /// state it was reduced in.
@@ -110,35 +130,68 @@ pub fn objects(domain: &Domain, state: &State) -> Vec<Value> {
     out
 }
 
-/// Calls `f` on each chain of unfinished derivations from `node` down its right edge (root
-/// first) until it returns true.
-fn spines<'t>(
+/// Calls `f` on each partial tree of unfinished derivations: one derivation for each node on
+/// `open` (the next last, with the level it is a child of) and, in turn, for each of its
+/// unfinished children, until `f` returns true.
+fn partial_trees<'t>(
     table: &'t Table,
-    node: NodeId,
-    spine: &mut Vec<Level<'t>>,
+    levels: &mut Vec<Level<'t>>,
+    open: &mut Vec<(NodeId, Option<(usize, usize)>)>,
     f: &mut dyn FnMut(&[Level<'t>]) -> bool,
 ) -> bool {
-    crate::stack::deep(|| {
+    let Some((node, parent)) = open.pop() else { return f(levels) };
+    let stop = crate::stack::deep(|| {
         for d in table.node(node).derivations.iter() {
-            let last = *d.children.last().expect("an unfinished node observes a child");
-            // A chain of single-child derivations may lead back to a node. For a ground node
-            // that is a cycle; but a node whose arguments the observations leave open stands
-            // for several intentions, and one may nest in another (the `get-to` of a crew
-            // inside the `get-to` of the cargo it loads), so such a node may recur, once.
-            let seen = spine.iter().filter(|&&(n, _)| n == last).count();
-            let open = table.node(last).intention.args.iter().any(Option::is_none);
-            if seen >= if open { SPINE_REPEATS } else { 1 } {
+            if d.children.iter().any(|&c| table.node(c).unfinished && recurs(table, levels, parent, c)) {
                 continue;
             }
-            spine.push((node, d));
-            let stop = if table.node(last).unfinished { spines(table, last, spine, f) } else { f(spine) };
-            spine.pop();
+            let level = levels.len();
+            levels.push((node, d, parent));
+            let before = open.len();
+            for (i, &c) in d.children.iter().enumerate().rev() {
+                if table.node(c).unfinished {
+                    open.push((c, Some((level, i))));
+                }
+            }
+            let stop = partial_trees(table, levels, open, f);
+            open.truncate(before);
+            levels.pop();
             if stop {
                 return true;
             }
         }
         false
-    })
+    });
+    open.push((node, parent));
+    stop
+}
+
+/// Whether an unfinished child already stands often enough among the ancestors from `parent`
+/// up. A chain of single-child derivations may lead back to a node. For a ground node that is
+/// a cycle; but a node whose arguments the observations leave open stands for several
+/// intentions, and one may nest in another (the `get-to` of a crew inside the `get-to` of the
+/// cargo it loads), so such a node may recur, once.
+fn recurs(table: &Table, levels: &[Level<'_>], parent: Option<(usize, usize)>, child: NodeId) -> bool {
+    let mut seen = 0;
+    let mut at = parent.map(|(l, _)| l);
+    while let Some(l) = at {
+        seen += usize::from(levels[l].0 == child);
+        at = levels[l].2.map(|(p, _)| p);
+    }
+    let open = table.node(child).intention.args.iter().any(Option::is_none);
+    seen >= if open { SPINE_REPEATS } else { 1 }
+}
+
+/// The tasks level `l` leaves, in the order they are done: those its unfinished children
+/// leave (each child's in turn, in the order of their first leaves), then its own subtasks
+/// after its observed children.
+fn left_in<'d>(causes: &'d Causes, spine: &[Level<'d>], bases: &[usize], l: usize, out: &mut Vec<Task<'d>>) {
+    for c in (l + 1..spine.len()).filter(|&c| spine[c].2.is_some_and(|(p, _)| p == l)) {
+        left_in(causes, spine, bases, c, out);
+    }
+    let d = spine[l].1;
+    let e = &causes.entries[d.entry as usize];
+    out.extend(pending(e, d.children.len()).map(|t| (t, bases[l], 0)));
 }
 
 /// The subtasks of an entry after its first `i` kept children, in the entry's order.
@@ -167,6 +220,9 @@ struct Search<'d> {
     /// that recurs unchanged below itself is a loop, and pruning it loses no completion.
     /// (`None` for one not ground when reduced).
     path: Vec<Option<(GroundTask, u64)>>,
+    /// Per level of the partial tree being completed, the observation before whose state it
+    /// was reduced.
+    reduced_at: Vec<usize>,
 }
 
 /// A task still to do: its template, the frame its variables are in, its depth in the tree.
@@ -187,9 +243,9 @@ impl<'d> Search<'d> {
         self.stopped
     }
 
-    /// Whether the subtasks a chain of partial derivations leaves can be done; the plan is
-    /// then in `actions`. Each level is reduced again top down: its method's head and observed
-    /// children bound as observed, its precondition satisfied in the state it was reduced in.
+    /// Whether the subtasks a partial tree leaves can be done; the plan is then in `actions`.
+    /// Each level is reduced again top down: its method's head and observed children bound as
+    /// observed, its precondition satisfied in the state it was reduced in.
     fn spine(&mut self, cx: &Spine<'d>, state: &mut State, spine: &[Level<'d>]) -> Result<bool, EvalError> {
         self.steps += 1;
         if self.exhausted() {
@@ -198,9 +254,8 @@ impl<'d> Search<'d> {
         let domain = self.domain;
         let eval = Evaluator::new(domain, state);
         let mut env = Env::new();
-        let mut bases = Vec::with_capacity(spine.len());
-        let mut parent: Option<(&CauseEntry, usize, usize)> = None;
-        for &(id, d) in spine {
+        let mut bases: Vec<usize> = Vec::with_capacity(spine.len());
+        for &(id, d, parent) in spine {
             let e = &cx.causes.entries[d.entry as usize];
             let method = &domain.methods[e.method.index()];
             let base = env.push_frame(method.vars.len());
@@ -219,15 +274,15 @@ impl<'d> Search<'d> {
                 }
             }
             // The child's head is its parent's subtask: unknown arguments on both sides are one.
-            if let Some((pe, pbase, i)) = parent {
-                for (h, t) in method.head.iter().zip(pe.children[i - 1].args.iter()) {
-                    if !eval.unify(&mut env, h, base, t, pbase)? {
+            if let Some((l, i)) = parent {
+                let pe = &cx.causes.entries[spine[l].1.entry as usize];
+                for (h, t) in method.head.iter().zip(pe.children[i].args.iter()) {
+                    if !eval.unify(&mut env, h, base, t, bases[l])? {
                         return Ok(false);
                     }
                 }
             }
             bases.push(base);
-            parent = Some((e, base, d.children.len()));
         }
         self.reduced(cx, state, &mut env, spine, &bases, 0)
     }
@@ -243,11 +298,35 @@ impl<'d> Search<'d> {
         bases: &[usize],
         l: usize,
     ) -> Result<bool, EvalError> {
-        let Some(&(id, d)) = spine.get(l) else { return self.remaining(cx, state, env, spine, bases) };
+        let Some(level) = spine.get(l) else { return self.remaining(cx, state, env, spine, bases) };
+        self.reduced_at.truncate(l);
+        self.reduced_at.push(0);
+        for at in cx.reductions(level) {
+            self.reduced_at[l] = at;
+            match self.reduced_in(cx, state, env, spine, bases, l) {
+                Ok(false) if !self.stopped => {}
+                other => return other,
+            }
+        }
+        Ok(false)
+    }
+
+    /// Satisfies level `l`'s precondition in the state it was reduced in (`reduced_at`), then
+    /// the levels after it.
+    fn reduced_in(
+        &mut self,
+        cx: &Spine<'d>,
+        state: &mut State,
+        env: &mut Env,
+        spine: &[Level<'d>],
+        bases: &[usize],
+        l: usize,
+    ) -> Result<bool, EvalError> {
+        let (_, d, _) = spine[l];
         let domain = self.domain;
         let e = &cx.causes.entries[d.entry as usize];
         let method = &domain.methods[e.method.index()];
-        let at = &cx.states[cx.table.node(id).start as usize];
+        let at = &cx.obs.states[self.reduced_at[l]];
         // A parameter only later subtasks fix is still open: see `Evaluator::open_head`.
         let eval = Evaluator::new(domain, at).open_head(bases[l], &method.head);
         let mut result = Ok(false);
@@ -270,7 +349,7 @@ impl<'d> Search<'d> {
         result
     }
 
-    /// Searches the subtasks the spine leaves, deepest first. A parameter nothing observed
+    /// Searches the subtasks the partial tree leaves, deepest first. A parameter nothing observed
     /// has fixed is bound by the search (a precondition, or an action that needs it); the
     /// levels' preconditions, satisfied while it was open, are checked again at the end.
     fn remaining(
@@ -282,17 +361,16 @@ impl<'d> Search<'d> {
         bases: &[usize],
     ) -> Result<bool, EvalError> {
         let domain = self.domain;
-        let mut todo: Vec<Todo<'d>> = Vec::new();
         self.checks.clear();
-        for (&(id, d), &base) in spine.iter().zip(bases) {
+        for ((&(_, d, _), &base), &at) in spine.iter().zip(bases).zip(&self.reduced_at) {
             let e = &cx.causes.entries[d.entry as usize];
             let method = &domain.methods[e.method.index()];
-            // Root first, the next task last: a child's subtasks go on top of its parent's.
-            todo.extend(
-                pending(e, d.children.len()).map(|t| Todo::Task((t, base, 0))).collect::<Vec<_>>().into_iter().rev(),
-            );
-            self.checks.push((&method.branches[e.branch].pre, base, &cx.states[cx.table.node(id).start as usize]));
+            self.checks.push((&method.branches[e.branch].pre, base, &cx.obs.states[at]));
         }
+        let mut order = Vec::new();
+        left_in(cx.causes, spine, bases, 0, &mut order);
+        // The next task last.
+        let mut todo: Vec<Todo<'d>> = order.into_iter().rev().map(Todo::Task).collect();
         self.actions.clear();
         match self.solve(state, env, &mut todo) {
             ControlFlow::Break(Stop::Error(e)) => Err(*e),

@@ -327,7 +327,8 @@ fn elided(
     let earliest = usize::from(slots.from >= place);
     for &position in &positions[earliest..] {
         let state = &cx.obs.states[position];
-        let flow = super::empty::empty(cx.domain, &cx.causes.nullable, state, env, template, base, 0, &mut |env| {
+        let tables = (cx.domain, &cx.causes.nullable[..], &cx.empty);
+        let flow = super::empty::empty(tables, (state, position as u32), env, template, base, 0, &mut |env| {
             elided(cx, env, e, slots, which, base, i + 1, done)
         });
         if flow.is_break() {

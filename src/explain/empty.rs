@@ -4,6 +4,8 @@
 use std::cell::RefCell;
 use std::ops::ControlFlow;
 
+use rustc_hash::FxHashMap;
+
 use crate::ir::{Domain, TaskId, TaskKind, TaskTemplate, Value};
 use crate::logic::{Env, Evaluator, Flow, State, Stop};
 
@@ -14,6 +16,9 @@ pub const MAX_EMPTY_DEPTH: usize = 64;
 /// has no finite empty decomposition that way: an empty tree that repeats a ground task on a
 /// path can be cut short to the inner one (every node of it is evaluated in the same state).
 pub type Chain = RefCell<Vec<(TaskId, Box<[Value]>)>>;
+
+/// Whether a ground task is empty in the state before an observation, by that position.
+pub type Memo = RefCell<FxHashMap<(u32, TaskId, Box<[Value]>), bool>>;
 
 /// Whether a task is not followed down when looking for an empty decomposition: a primitive
 /// (never empty), or nested past [`MAX_EMPTY_DEPTH`].
@@ -27,20 +32,20 @@ pub fn may_be_empty(children: &[TaskTemplate], nullable: &[bool]) -> bool {
     children.iter().all(|c| nullable[c.task.index()])
 }
 
-/// Whether a task can decompose to nothing in `state`: some method's first applicable branch
-/// (if-then-else) has a precondition that holds and only children that are empty too.
+/// Whether a task can decompose to nothing in the state before observation `at`: some
+/// method's first applicable branch (if-then-else) has a precondition that holds and only
+/// children that are empty too. Answers for ground tasks are kept in `memo`.
 #[allow(clippy::too_many_arguments)]
 pub fn empty(
-    domain: &Domain,
-    nullable: &[bool],
-    state: &State,
+    (domain, nullable, memo): (&Domain, &[bool], &Memo),
+    (state, at): (&State, u32),
     env: &mut Env,
     task: &TaskTemplate,
     caller: usize,
     depth: usize,
     k: &mut dyn FnMut(&mut Env) -> Flow,
 ) -> Flow {
-    empty_in(&Search { domain, nullable, state, chain: Chain::default() }, env, task, caller, depth, k)
+    empty_in(&Search { domain, nullable, state, chain: Chain::default(), memo, at }, env, task, caller, depth, k)
 }
 
 /// What one emptiness check shares down its recursion.
@@ -49,6 +54,8 @@ struct Search<'a> {
     nullable: &'a [bool],
     state: &'a State,
     chain: Chain,
+    memo: &'a Memo,
+    at: u32,
 }
 
 fn empty_in(
@@ -68,7 +75,12 @@ fn empty_in(
     // way a recursive task can be empty (exponentially many).
     let args: Option<Box<[Value]>> = task.args.iter().map(|a| eval.try_value(env, a, caller).ok().flatten()).collect();
     let Some(args) = args else { return ways_empty(s, env, task, caller, depth, k) };
-    let key = (task.task, args);
+    let memo_key = (s.at, task.task, args);
+    let known = s.memo.borrow().get(&memo_key).copied();
+    if let Some(found) = known {
+        return if found { k(env) } else { ControlFlow::Continue(()) };
+    }
+    let key = (task.task, memo_key.2.clone());
     if s.chain.borrow().contains(&key) {
         return ControlFlow::Continue(());
     }
@@ -81,6 +93,11 @@ fn empty_in(
     s.chain.borrow_mut().pop();
     if let ControlFlow::Break(Stop::Error(e)) = flow {
         return ControlFlow::Break(Stop::Error(e));
+    }
+    // A task cut off as a cycle on this chain may be empty by another: only answers reached
+    // without the chain's help are kept.
+    if found || s.chain.borrow().is_empty() {
+        s.memo.borrow_mut().insert(memo_key, found);
     }
     if found { k(env) } else { ControlFlow::Continue(()) }
 }

@@ -9,11 +9,19 @@
 //! good must be one that a parent below the trie node may have in a gap. A node new at `j`
 //! joins the work list and is taken as a first child in its turn, so every combination of
 //! children is examined once.
+//!
+//! With `--prefix`, the same search also makes the unfinished nodes: a node whose subtasks
+//! after its chosen children are not observed yet, or one of whose children is unfinished. An
+//! unfinished node runs to the last observation (its remaining leaves come later), so every
+//! observation from its first leaf on that is not its own stands in one of its gaps, and no
+//! child that must follow an unfinished one can have started. Unfinished children may be
+//! several, anywhere among the children (a sibling unordered with them started meanwhile).
 
 use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 
 use super::derive::{self, Place};
+use super::observations::Observations;
 use super::table::{self, Budget, Cx, Derivation, Interrupted, NodeId, Parent, Table};
 use crate::causes::Interleaving;
 use crate::ir::TaskId;
@@ -43,6 +51,11 @@ pub fn build(
         union: vec![false; n],
         skipped: Vec::new(),
         at: FxHashMap::default(),
+        open_at: FxHashMap::default(),
+        open_chosen: 0,
+        classes: Vec::new(),
+        first_of: FxHashMap::default(),
+        derived: FxHashMap::default(),
         ticks: 0,
         j: 0,
         prefix,
@@ -73,9 +86,18 @@ struct Builder<'a, 'c> {
     skipped: Vec<u32>,
     /// Complete nodes by first leaf and task.
     at: FxHashMap<(u32, TaskId), SmallVec<[NodeId; 4]>>,
+    /// Unfinished nodes by first leaf and task.
+    open_at: FxHashMap<(u32, TaskId), SmallVec<[NodeId; 4]>>,
+    /// How many of the chosen children are unfinished.
+    open_chosen: usize,
+    /// Per node, its class (see `DeriveKey`), once asked; `NodeId::MAX` before.
+    classes: Vec<NodeId>,
+    first_of: FxHashMap<(u32, Intention), NodeId>,
+    /// The parents found for each key at the current position.
+    derived: FxHashMap<DeriveKey, Vec<Parent>>,
     ticks: u32,
     j: usize,
-    /// Whether to add the unfinished nodes (their children contiguous: see `prefix`).
+    /// Whether to add the unfinished nodes.
     prefix: bool,
 }
 
@@ -84,6 +106,7 @@ impl Builder<'_, '_> {
         let (cx, n) = (self.cx, self.cx.obs.len());
         for j in (0..n).rev() {
             self.j = j;
+            self.derived.clear();
             let first = self.table.nodes.len() as NodeId;
             self.table.by_start[j] = first..first;
             self.current.clear();
@@ -97,23 +120,30 @@ impl Builder<'_, '_> {
                 i += 1;
                 self.tick()?;
                 let Some(prefix) = self.po.first(self.table.node(x).intention.task) else { continue };
-                self.mark(x, true);
-                self.chosen.push(x);
+                self.choose(x);
                 let r = self.extend(prefix, j as u32);
-                self.chosen.pop();
-                self.mark(x, false);
+                self.unchoose(x);
                 r?;
             }
             for id in self.table.starting_at(j) {
-                self.at.entry((j as u32, self.table.node(id).intention.task)).or_default().push(id);
-            }
-            if self.prefix {
-                let (cx, po) = (self.cx, self.po);
-                let reductions = |entry: u32, j: usize| reductions(cx, po, entry, j);
-                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, &reductions, self.budget)?;
+                let node = self.table.node(id);
+                let by_start = if node.unfinished { &mut self.open_at } else { &mut self.at };
+                by_start.entry((j as u32, node.intention.task)).or_default().push(id);
             }
         }
         Ok(())
+    }
+
+    fn choose(&mut self, node: NodeId) {
+        self.mark(node, true);
+        self.open_chosen += usize::from(self.table.node(node).unfinished);
+        self.chosen.push(node);
+    }
+
+    fn unchoose(&mut self, node: NodeId) {
+        self.chosen.pop();
+        self.open_chosen -= usize::from(self.table.node(node).unfinished);
+        self.mark(node, false);
     }
 
     fn tick(&mut self) -> Result<(), Interrupted> {
@@ -140,11 +170,19 @@ impl Builder<'_, '_> {
     fn extend(&mut self, prefix: u32, last: u32) -> Result<(), Interrupted> {
         let (po, cx) = (self.po, self.cx);
         // A single child is a unary cause (the whole table is its work list).
-        for &entry in po.entries_at(prefix) {
-            let children = std::mem::take(&mut self.chosen);
-            let r = self.derive(entry, &children);
-            self.chosen = children;
-            r?;
+        if self.open_chosen == 0 {
+            for &entry in po.entries_at(prefix) {
+                self.derive_with_chosen(entry, false)?;
+            }
+        }
+        if self.prefix {
+            let i = self.chosen.len();
+            for &entry in po.entries_under(prefix) {
+                let e = &cx.causes.entries[entry as usize];
+                if self.open_chosen > 0 || e.children.len() > i || e.elided.iter().any(|&(at, _)| at >= i) {
+                    self.derive_with_chosen(entry, true)?;
+                }
+            }
         }
         if self.chosen.len() == cx.causes.max_len {
             return Ok(());
@@ -164,16 +202,17 @@ impl Builder<'_, '_> {
                     continue;
                 }
                 if p >= after {
-                    let candidates = self.at.get(&(p, step.task)).cloned().unwrap_or_default();
+                    let mut candidates = self.at.get(&(p, step.task)).cloned().unwrap_or_default();
+                    if let Some(open) = self.open_at.get(&(p, step.task)) {
+                        candidates.extend_from_slice(open);
+                    }
                     for y in candidates {
                         if !self.disjoint(y) {
                             continue;
                         }
-                        self.mark(y, true);
-                        self.chosen.push(y);
+                        self.choose(y);
                         let r = self.extend(step.next, p);
-                        self.chosen.pop();
-                        self.mark(y, false);
+                        self.unchoose(y);
                         r?;
                     }
                 }
@@ -199,11 +238,23 @@ impl Builder<'_, '_> {
         (from.max(after)..self.cx.obs.len() as u32).any(|q| !self.union[q as usize] && self.at.contains_key(&(q, task)))
     }
 
-    /// Adds the parents a CAUSES entry yields for the chosen children.
-    fn derive(&mut self, entry: u32, children: &[NodeId]) -> Result<(), Interrupted> {
+    fn derive_with_chosen(&mut self, entry: u32, unfinished: bool) -> Result<(), Interrupted> {
+        let children = std::mem::take(&mut self.chosen);
+        let r = self.derive(entry, &children, unfinished);
+        self.chosen = children;
+        r
+    }
+
+    /// Adds the parents a CAUSES entry yields for these children (the chosen ones): complete
+    /// ones, or `unfinished` ones whose subtasks after them are still to be done.
+    fn derive(&mut self, entry: u32, children: &[NodeId], unfinished: bool) -> Result<(), Interrupted> {
         let (cx, j) = (self.cx, self.j);
         let parent = cx.causes.entries[entry as usize].parent;
-        let k = children.iter().map(|&c| self.table.node(c).end).max().unwrap_or(j as u32) as usize;
+        let k = if unfinished {
+            cx.obs.len()
+        } else {
+            children.iter().map(|&c| self.table.node(c).end).max().unwrap_or(j as u32) as usize
+        };
         let mut gaps = 0;
         for q in j..k {
             if !self.union[q] {
@@ -214,10 +265,19 @@ impl Builder<'_, '_> {
             }
         }
         self.found.clear();
-        let reductions = reductions(cx, self.po, entry, j);
-        let place = Place { j, k, reductions: &reductions, pending_after: None };
-        derive::parents(cx, &self.table, &mut self.env, entry, children, place, &mut self.found)
-            .map_err(Interrupted::Eval)?;
+        // The parents depend on the children's intentions and first leaves, not on their
+        // other leaves: children that differ only there are derived once.
+        let key =
+            DeriveKey { entry, k: k as u32, unfinished, children: children.iter().map(|&c| self.class(c)).collect() };
+        if let Some(found) = self.derived.get(&key) {
+            self.found.extend_from_slice(found);
+        } else {
+            let reductions = reductions(cx, self.po, entry, j);
+            let place = Place { j, k, reductions: &reductions, pending_after: unfinished.then_some(children.len()) };
+            derive::parents(cx, &self.table, &mut self.env, entry, children, place, &mut self.found)
+                .map_err(Interrupted::Eval)?;
+            self.derived.insert(key, self.found.clone());
+        }
         if self.found.is_empty() {
             return Ok(());
         }
@@ -226,16 +286,20 @@ impl Builder<'_, '_> {
             return Ok(());
         }
         let leaves = (gaps > 0).then(|| self.leaf_bits(j, k));
-        let table = &mut self.table;
-        if !table.caused.contains(children) {
-            table.caused.insert(table::Children::from_slice(children));
+        if !self.table.caused.contains(children) {
+            self.table.caused.insert(table::Children::from_slice(children));
         }
-        for found in self.found.drain(..) {
+        for found in std::mem::take(&mut self.found) {
             let intention = Intention { task: parent, args: found.args };
-            let before = table.nodes.len();
             let children = table::Children::from_slice(children);
             let derivation = Derivation { entry, children, empty: found.empty };
-            let id = table::insert(table, intention, (j as u32, k as u32), leaves.clone(), Some(derivation), false);
+            if unfinished && self.known(&intention, &derivation, k) {
+                continue;
+            }
+            let table = &mut self.table;
+            let before = table.nodes.len();
+            let span = (j as u32, k as u32);
+            let id = table::insert(table, intention, span, leaves.clone(), Some(derivation), unfinished);
             if table.nodes.len() > before {
                 self.current.push(id);
                 if table.nodes.len() > self.budget.max_nodes {
@@ -244,6 +308,34 @@ impl Builder<'_, '_> {
             }
         }
         Ok(())
+    }
+
+    /// The first node with this node's intention and first leaf.
+    fn class(&mut self, node: NodeId) -> NodeId {
+        let table = &self.table;
+        self.classes.resize(table.nodes.len(), NodeId::MAX);
+        if self.classes[node as usize] == NodeId::MAX {
+            let n = table.node(node);
+            let first = *self.first_of.entry((n.start, n.intention.clone())).or_insert(node);
+            self.classes[node as usize] = first;
+        }
+        self.classes[node as usize]
+    }
+
+    /// Whether the unfinished node already has this partial tree by another entry of the same
+    /// branch (entries that differ only in the order of what comes after the children).
+    fn known(&self, intention: &Intention, d: &Derivation, k: usize) -> bool {
+        let entries = &self.cx.causes.entries;
+        let branch = |x: &Derivation| (entries[x.entry as usize].method, entries[x.entry as usize].branch);
+        self.table.over(intention.task, self.j as u32, k as u32).iter().any(|&id| {
+            let node = self.table.node(id);
+            node.unfinished
+                && node.intention == *intention
+                && node
+                    .derivations
+                    .iter()
+                    .any(|x| branch(x) == branch(d) && x.children == d.children && x.empty == d.empty)
+        })
     }
 
     /// The chosen children's leaves from `j` to `k`, one bit each from `j`.
@@ -258,17 +350,31 @@ impl Builder<'_, '_> {
     }
 }
 
-/// The states a parent by this entry with its first leaf at `j` may have been reduced in: the
+/// The states a parent by this entry with its first leaf at `j` may have been reduced in.
+fn reductions(cx: &Cx<'_>, po: &Interleaving, entry: u32, j: usize) -> SmallVec<[usize; 4]> {
+    reduction_points(po, cx.obs, cx.causes.entries[entry as usize].parent, j)
+}
+
+/// The states a node of `task` with its first leaf at `j` may have been reduced in: the
 /// actions just before `j` may belong to tasks that interleave with it (done after its
 /// reduction, before its first action), back to the first that cannot.
-fn reductions(cx: &Cx<'_>, po: &Interleaving, entry: u32, j: usize) -> SmallVec<[usize; 4]> {
-    let parent = cx.causes.entries[entry as usize].parent;
+pub(super) fn reduction_points(po: &Interleaving, obs: &Observations, task: TaskId, j: usize) -> SmallVec<[usize; 4]> {
     let mut at: SmallVec<[usize; 4]> = SmallVec::new();
     at.push(j);
     let mut from = j;
-    while from > 0 && po.may_fill(parent, cx.obs.actions[from - 1].task) {
+    while from > 0 && po.may_fill(task, obs.actions[from - 1].task) {
         from -= 1;
         at.push(from);
     }
     at
+}
+
+/// What the parents a CAUSES entry yields at the current position depend on.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+struct DeriveKey {
+    entry: u32,
+    k: u32,
+    unfinished: bool,
+    /// Each child's class: the first node with its intention and first leaf.
+    children: SmallVec<[NodeId; 4]>,
 }

@@ -206,7 +206,7 @@ pub fn explain_with(
 ) -> Result<Explanation, ExplainError> {
     let started = Instant::now();
     let deadline = Deadline::after(started, options.timeout);
-    let cx = table::Cx { domain, causes, obs };
+    let cx = table::Cx::new(domain, causes, obs);
     let mut explanation = Explanation {
         status: Status::Complete,
         observations: obs.len(),
@@ -336,7 +336,7 @@ fn completions(
             continue;
         }
         let objects = objects.get_or_init(|| complete::objects(cx.domain, last));
-        let found = complete::complete(cx.domain, cx.causes, table, &cx.obs.states, objects, id, deadline);
+        let found = complete::complete(cx.domain, cx.causes, table, cx.obs, objects, id, deadline);
         let found = found.map_err(table::Interrupted::Eval)?;
         impossible |= found == complete::Completion::Impossible;
         table.completions.insert(id, found);

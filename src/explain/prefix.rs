@@ -1,15 +1,15 @@
-//! Unfinished nodes (`explain --prefix`): intentions whose covering tree has the observations
-//! from some position to the last as the leaves of a decomposition not yet finished.
+//! Unfinished nodes (`explain --prefix`) of a totally ordered domain: intentions whose
+//! covering tree has the observations from some position to the last as the leaves of a
+//! decomposition not yet finished. (A partially ordered domain's, whose children may
+//! interleave, are made with its other nodes in `interleave`.)
 //!
 //! An unfinished node of a task from `j` covers `[j, n)`: a CAUSES entry whose first `i` kept
 //! children are matched, one after another, by nodes covering `[j, n)`, the last of them either
-//! a complete node followed by subtasks not yet observed or itself unfinished. Both builders
-//! complete positions from the last to the first, so once the complete nodes starting at `j`
+//! a complete node followed by subtasks not yet observed or itself unfinished. The builder
+//! completes positions from the last to the first, so once the complete nodes starting at `j`
 //! exist, every child such a node needs does: complete ones from `j` on, unfinished ones from
 //! later positions, and unfinished ones from `j` itself through a work list (a parent whose
 //! only observed child is unfinished).
-
-use smallvec::SmallVec;
 
 use super::derive::{self, Place};
 use super::table::{self, Budget, Cx, Derivation, Interrupted, NodeId, Parent, Table};
@@ -17,20 +17,16 @@ use crate::causes::Prefix;
 use crate::logic::Env;
 use crate::tree::Intention;
 
-/// The states a parent by a CAUSES entry with its first leaf at `j` may have been reduced in.
-pub(super) type Reductions<'r> = &'r dyn Fn(u32, usize) -> SmallVec<[usize; 4]>;
-
 /// Adds every unfinished node starting at `j`.
 pub(super) fn unfinished_at(
     cx: &Cx<'_>,
     table: &mut Table,
     env: &mut Env,
     j: usize,
-    reductions: Reductions<'_>,
     budget: Budget,
 ) -> Result<(), Interrupted> {
     let (chosen, found, work) = (Vec::new(), Vec::new(), Vec::new());
-    let mut b = Builder { cx, table, env, j, reductions, budget, chosen, found, work, ticks: 0 };
+    let mut b = Builder { cx, table, env, j, budget, chosen, found, work, ticks: 0 };
     b.walk(j, cx.causes.root())?;
     let mut i = 0;
     while i < b.work.len() {
@@ -51,7 +47,6 @@ struct Builder<'a, 'c> {
     table: &'a mut Table,
     env: &'a mut Env,
     j: usize,
-    reductions: Reductions<'a>,
     budget: Budget,
     ticks: u32,
     /// Observed children so far, covering `[j, p)`.
@@ -122,8 +117,8 @@ impl Builder<'_, '_> {
 
     fn derive(&mut self, entry: u32) -> Result<(), Interrupted> {
         let (cx, j, n) = (self.cx, self.j, self.cx.obs.len());
-        let reductions = (self.reductions)(entry, j);
-        let place = Place { j, k: n, reductions: &reductions, pending_after: Some(self.chosen.len()) };
+        // Without interleaving, a parent is reduced just before its first leaf.
+        let place = Place { j, k: n, reductions: &[j], pending_after: Some(self.chosen.len()) };
         self.found.clear();
         derive::parents(cx, self.table, self.env, entry, &self.chosen, place, &mut self.found)
             .map_err(Interrupted::Eval)?;

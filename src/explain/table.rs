@@ -215,6 +215,16 @@ pub struct Cx<'a> {
     pub causes: &'a Causes,
     /// The observations and states.
     pub obs: &'a Observations,
+    /// Which ground tasks are empty in which observation's state, as found so far: the same
+    /// elided child is checked for many derivations.
+    pub empty: super::empty::Memo,
+}
+
+impl<'a> Cx<'a> {
+    /// What phase 1 reads, with nothing checked yet.
+    pub fn new(domain: &'a Domain, causes: &'a Causes, obs: &'a Observations) -> Cx<'a> {
+        Cx { domain, causes, obs, empty: super::empty::Memo::default() }
+    }
 }
 
 /// Builds the table, with the unfinished nodes too when `prefix`; when interrupted, also says
@@ -296,9 +306,8 @@ impl Builder<'_, '_> {
                 }
             }
             if self.prefix {
-                let reduced_at_first_leaf = |_: u32, j: usize| SmallVec::from_slice(&[j]);
                 let budget = self.budget;
-                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, &reduced_at_first_leaf, budget)?;
+                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, budget)?;
             }
         }
         Ok(())
