@@ -22,7 +22,7 @@ use crate::ir::{Domain, GroundTask, TaskKind, TaskTemplate, Term, Value};
 use crate::logic::{Env, EvalError, Evaluator, Flow, State, Stop, effects_in};
 
 /// Steps (actions tried and reductions) the completion searches of one node may take.
-pub const MAX_STEPS: u64 = 2_000;
+pub const MAX_STEPS: u64 = 1_000;
 /// Reductions nested deeper than this are not followed.
 pub const MAX_DEPTH: usize = 256;
 /// How many times one unfinished node with unknown arguments may stand on one chain of

@@ -353,12 +353,13 @@ fn completed_graph(
     objects: &std::cell::OnceCell<Vec<crate::ir::Value>>,
     deadline: Deadline,
 ) -> Result<Graph, table::Interrupted> {
-    let mut deadline = deadline;
+    let mut graph_deadline = deadline;
     loop {
-        let graph = covers::build(cx, table, deadline)?;
+        let graph = covers::build(cx, table, graph_deadline)?;
         // The searches may use up the time; the graph without the nodes they ruled out is
-        // still built (a search the deadline stopped says so in its completion).
-        deadline = Deadline::NONE;
+        // still built (a search the deadline stopped says so in its completion, and its node
+        // stays a root).
+        graph_deadline = Deadline::NONE;
         let last: Vec<NodeId> =
             graph.last_roots(table, Some(Objective::Cardinality), &|_| 1.0).into_iter().map(|(id, _)| id).collect();
         if !completions(cx, table, &last, objects, deadline)? {
