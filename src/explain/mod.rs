@@ -320,8 +320,8 @@ pub fn explain_with(
 }
 
 /// Searches a completion of each of these nodes that is unfinished, not yet checked, and may
-/// be a root (the only observed child of an unfinished parent never is). Whether one was found
-/// impossible.
+/// be a root (the only observed child of an unfinished parent never is, nor a node with gaps).
+/// Whether one was found impossible.
 fn completions(
     cx: &table::Cx<'_>,
     table: &mut Table,
@@ -332,7 +332,8 @@ fn completions(
     let last = &cx.obs.states[cx.obs.len()];
     let mut impossible = false;
     for &id in nodes {
-        if !table.node(id).unfinished || table.has_cause(&[id]) || table.completions.contains_key(&id) {
+        let node = table.node(id);
+        if !node.unfinished || !node.is_contiguous() || table.has_cause(&[id]) || table.completions.contains_key(&id) {
             continue;
         }
         let objects = objects.get_or_init(|| complete::objects(cx.domain, last));
