@@ -1,5 +1,9 @@
 #![doc = include_str!("../ARCHITECTURE.md")]
 
+// The pest parser is generated without `std` (it then probes the stack on no rule entry; the
+// scanner bounds nesting before it runs), and its code names `alloc`.
+extern crate alloc;
+
 pub mod builtins;
 pub mod causes;
 pub mod check;

@@ -84,6 +84,23 @@ fn on_small_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> 
 }
 
 #[test]
+fn the_deepest_nesting_the_reader_accepts_parses_on_a_two_megabyte_stack() {
+    // The scanner bounds nesting before the parser runs (the parser itself does not probe
+    // the stack): one level within the bound parses, one past it is refused with a diagnostic.
+    let deepest = 256;
+    let nested = |depth: usize| format!("{}x{}", "(".repeat(depth), ")".repeat(depth));
+    let (within, past) = on_small_stack(move || {
+        let read = |text: String| {
+            let loaded = htnc::load(vec![Source::new("deep.htn", text)], &Hooks::builtin());
+            common::rendered(&loaded)
+        };
+        (read(nested(deepest)), read(nested(deepest + 1)))
+    });
+    assert!(!within.contains("nested more than"), "{within}");
+    assert!(past.contains("nested more than"), "{past}");
+}
+
+#[test]
 fn a_ten_thousand_step_plan_fits_a_two_megabyte_stack() {
     let plan = on_small_stack(|| {
         let d = common::compile("countdown.htn", COUNTDOWN);
