@@ -194,6 +194,16 @@ fn left_in<'d>(causes: &'d Causes, spine: &[Level<'d>], bases: &[usize], l: usiz
     out.extend(pending(e, d.children.len()).map(|t| (t, bases[l], 0)));
 }
 
+/// Whether some level's branch is partially ordered and has an unfinished child: the rest of
+/// that child's subtree may then be done interleaved with the other work the level leaves.
+fn one_order_of_several(domain: &Domain, causes: &Causes, spine: &[Level<'_>]) -> bool {
+    spine.iter().enumerate().any(|(l, &(_, d, _))| {
+        let e = &causes.entries[d.entry as usize];
+        let branch = &domain.methods[e.method.index()].branches[e.branch];
+        branch.subtasks.total_order().is_none() && spine.iter().any(|x| x.2.is_some_and(|(p, _)| p == l))
+    })
+}
+
 /// The subtasks of an entry after its first `i` kept children, in the entry's order.
 fn pending(e: &CauseEntry, i: usize) -> impl Iterator<Item = &TaskTemplate> {
     (i..=e.children.len()).flat_map(move |a| {
@@ -375,7 +385,13 @@ impl<'d> Search<'d> {
         match self.solve(state, env, &mut todo) {
             ControlFlow::Break(Stop::Error(e)) => Err(*e),
             ControlFlow::Break(Stop::Done) => Ok(!self.stopped),
-            ControlFlow::Continue(()) => Ok(false),
+            ControlFlow::Continue(()) => {
+                // Only one order of the work left was searched: where an unfinished child's
+                // rest may interleave with its siblings', another order may succeed, so the
+                // failure proves nothing.
+                self.cut |= one_order_of_several(self.domain, cx.causes, spine);
+                Ok(false)
+            }
         }
     }
 
