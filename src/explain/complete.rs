@@ -297,8 +297,9 @@ impl<'d> Search<'d> {
         self.reduced(cx, state, &mut env, spine, &bases, 0)
     }
 
-    /// Satisfies the preconditions of the levels from `l` on, each in the state before its
-    /// first observed action, then searches the subtasks left.
+    /// Satisfies the preconditions of the levels from `l` on, each in a state it may have been
+    /// reduced in (recorded in `reduced_at` for the final checks), then searches the subtasks
+    /// left.
     fn reduced(
         &mut self,
         cx: &Spine<'d>,
@@ -309,54 +310,38 @@ impl<'d> Search<'d> {
         l: usize,
     ) -> Result<bool, EvalError> {
         let Some(level) = spine.get(l) else { return self.remaining(cx, state, env, spine, bases) };
+        let domain = self.domain;
+        let e = &cx.causes.entries[level.1.entry as usize];
+        let method = &domain.methods[e.method.index()];
         self.reduced_at.truncate(l);
         self.reduced_at.push(0);
         for at in cx.reductions(level) {
             self.reduced_at[l] = at;
-            match self.reduced_in(cx, state, env, spine, bases, l) {
+            // A parameter only later subtasks fix is still open: see `Evaluator::open_head`.
+            let eval = Evaluator::new(domain, &cx.obs.states[at]).open_head(bases[l], &method.head);
+            let mut result = Ok(false);
+            let flow = eval.satisfy(env, &method.branches[e.branch].pre, bases[l], &mut |env| {
+                self.steps += 1;
+                if self.exhausted() {
+                    return ControlFlow::Break(Stop::Done);
+                }
+                match self.reduced(cx, state, env, spine, bases, l + 1) {
+                    Ok(false) if !self.stopped => ControlFlow::Continue(()),
+                    other => {
+                        result = other;
+                        ControlFlow::Break(Stop::Done)
+                    }
+                }
+            });
+            if let ControlFlow::Break(Stop::Error(e)) = flow {
+                return Err(*e);
+            }
+            match result {
                 Ok(false) if !self.stopped => {}
                 other => return other,
             }
         }
         Ok(false)
-    }
-
-    /// Satisfies level `l`'s precondition in the state it was reduced in (`reduced_at`), then
-    /// the levels after it.
-    fn reduced_in(
-        &mut self,
-        cx: &Spine<'d>,
-        state: &mut State,
-        env: &mut Env,
-        spine: &[Level<'d>],
-        bases: &[usize],
-        l: usize,
-    ) -> Result<bool, EvalError> {
-        let (_, d, _) = spine[l];
-        let domain = self.domain;
-        let e = &cx.causes.entries[d.entry as usize];
-        let method = &domain.methods[e.method.index()];
-        let at = &cx.obs.states[self.reduced_at[l]];
-        // A parameter only later subtasks fix is still open: see `Evaluator::open_head`.
-        let eval = Evaluator::new(domain, at).open_head(bases[l], &method.head);
-        let mut result = Ok(false);
-        let flow = eval.satisfy(env, &method.branches[e.branch].pre, bases[l], &mut |env| {
-            self.steps += 1;
-            if self.exhausted() {
-                return ControlFlow::Break(Stop::Done);
-            }
-            match self.reduced(cx, state, env, spine, bases, l + 1) {
-                Ok(false) if !self.stopped => ControlFlow::Continue(()),
-                other => {
-                    result = other;
-                    ControlFlow::Break(Stop::Done)
-                }
-            }
-        });
-        if let ControlFlow::Break(Stop::Error(e)) = flow {
-            return Err(*e);
-        }
-        result
     }
 
     /// Searches the subtasks the partial tree leaves, deepest first. A parameter nothing observed

@@ -293,7 +293,7 @@ impl Builder<'_, '_> {
             let intention = Intention { task: parent, args: found.args };
             let children = table::Children::from_slice(children);
             let derivation = Derivation { entry, children, empty: found.empty };
-            if unfinished && self.known(&intention, &derivation, k) {
+            if unfinished && self.table.has_partial_tree(cx.causes, &intention, (j as u32, k as u32), &derivation) {
                 continue;
             }
             let table = &mut self.table;
@@ -320,22 +320,6 @@ impl Builder<'_, '_> {
             self.classes[node as usize] = first;
         }
         self.classes[node as usize]
-    }
-
-    /// Whether the unfinished node already has this partial tree by another entry of the same
-    /// branch (entries that differ only in the order of what comes after the children).
-    fn known(&self, intention: &Intention, d: &Derivation, k: usize) -> bool {
-        let entries = &self.cx.causes.entries;
-        let branch = |x: &Derivation| (entries[x.entry as usize].method, entries[x.entry as usize].branch);
-        self.table.over(intention.task, self.j as u32, k as u32).iter().any(|&id| {
-            let node = self.table.node(id);
-            node.unfinished
-                && node.intention == *intention
-                && node
-                    .derivations
-                    .iter()
-                    .any(|x| branch(x) == branch(d) && x.children == d.children && x.empty == d.empty)
-        })
     }
 
     /// The chosen children's leaves from `j` to `k`, one bit each from `j`.

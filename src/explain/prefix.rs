@@ -133,7 +133,7 @@ impl Builder<'_, '_> {
             let intention = Intention { task: e.parent, args: found.args };
             let derivation =
                 Derivation { entry, children: table::Children::from_slice(&self.chosen), empty: found.empty };
-            if self.known(&intention, &derivation) {
+            if self.table.has_partial_tree(cx.causes, &intention, (j as u32, n as u32), &derivation) {
                 continue;
             }
             let before = self.table.nodes.len();
@@ -146,22 +146,5 @@ impl Builder<'_, '_> {
             }
         }
         Ok(())
-    }
-
-    /// Whether the unfinished node already has this partial tree by another entry of the same
-    /// branch (entries that differ only in what comes after the observed children).
-    fn known(&self, intention: &Intention, d: &Derivation) -> bool {
-        let entries = &self.cx.causes.entries;
-        let branch = |x: &Derivation| (entries[x.entry as usize].method, entries[x.entry as usize].branch);
-        let n = self.cx.obs.len() as u32;
-        self.table.over(intention.task, self.j as u32, n).iter().any(|&id| {
-            let node = self.table.node(id);
-            node.unfinished
-                && node.intention == *intention
-                && node
-                    .derivations
-                    .iter()
-                    .any(|x| branch(x) == branch(d) && x.children == d.children && x.empty == d.empty)
-        })
     }
 }

@@ -166,6 +166,31 @@ impl Table {
         self.index.get(&(task, start, end)).map_or(&[], |ids| ids.as_slice())
     }
 
+    /// Whether an unfinished node of this intention over `[start, end)` already has this
+    /// partial tree by another entry of the same branch (entries that differ only in the order
+    /// of what comes after the observed children).
+    pub(super) fn has_partial_tree(
+        &self,
+        causes: &Causes,
+        intention: &Intention,
+        span: (u32, u32),
+        d: &Derivation,
+    ) -> bool {
+        let branch = |x: &Derivation| {
+            let e = &causes.entries[x.entry as usize];
+            (e.method, e.branch)
+        };
+        self.over(intention.task, span.0, span.1).iter().any(|&id| {
+            let node = self.node(id);
+            node.unfinished
+                && node.intention == *intention
+                && node
+                    .derivations
+                    .iter()
+                    .any(|x| branch(x) == branch(d) && x.children == d.children && x.empty == d.empty)
+        })
+    }
+
     /// The nodes starting at an observation position (none past the end), in creation order.
     pub fn starting_at(&self, pos: usize) -> Range<NodeId> {
         self.by_start.get(pos).cloned().unwrap_or_default()
