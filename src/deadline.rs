@@ -1,30 +1,52 @@
-//! Time limits: a timeout becomes a deadline without overflow, however large it is.
+//! Time limits: a timeout becomes a deadline without overflow, however large it is; and
+//! interruption, for embedders whose user can press Ctrl-C.
 
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
+
+/// How many times [`interrupt`] was called: a deadline made before the last call has passed.
+static INTERRUPTS: AtomicU64 = AtomicU64::new(0);
+
+/// Makes every deadline made so far pass (except [`Deadline::NONE`]), so that every running
+/// computation stops soon and reports what it found. The Python bindings call it on Ctrl-C;
+/// a signal is process-wide, and so is this.
+pub fn interrupt() {
+    INTERRUPTS.fetch_add(1, Ordering::Relaxed);
+}
+
+/// How many interruptions there have been: a caller that compares this before and after a
+/// computation knows whether the computation was interrupted.
+pub fn interruptions() -> u64 {
+    INTERRUPTS.load(Ordering::Relaxed)
+}
 
 /// When a computation must stop, if ever.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct Deadline(Option<Instant>);
+pub struct Deadline {
+    at: Option<Instant>,
+    /// The interruption count when it was made; `None`: it cannot be interrupted.
+    epoch: Option<u64>,
+}
 
 impl Deadline {
-    /// No deadline.
-    pub const NONE: Deadline = Deadline(None);
+    /// No deadline, not even an interruption (for work that must finish once begun).
+    pub const NONE: Deadline = Deadline { at: None, epoch: None };
 
-    /// The deadline `timeout` after `start`. A timeout that no clock can add (`Duration::MAX`,
-    /// or years past what the platform's `Instant` holds) means no deadline: it would never
-    /// pass anyway.
+    /// The deadline `timeout` after `start`, or at the next [`interrupt`]. A timeout that no
+    /// clock can add (`Duration::MAX`, or years past what the platform's `Instant` holds) means
+    /// no time limit: it would never pass anyway.
     pub fn after(start: Instant, timeout: Option<Duration>) -> Deadline {
-        Deadline(timeout.and_then(|t| start.checked_add(t)))
+        Deadline { at: timeout.and_then(|t| start.checked_add(t)), epoch: Some(interruptions()) }
     }
 
     /// Whether the deadline has passed.
     pub fn passed(self) -> bool {
-        self.0.is_some_and(|d| Instant::now() > d)
+        self.epoch.is_some_and(|e| e != interruptions()) || self.at.is_some_and(|d| Instant::now() > d)
     }
 
-    /// Whether there is a deadline at all.
+    /// Whether there is a time limit at all.
     pub fn is_set(self) -> bool {
-        self.0.is_some()
+        self.at.is_some()
     }
 }
 

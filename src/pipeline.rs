@@ -174,3 +174,31 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
         .sort_by_key(|(i, d)| (*i, miette::Diagnostic::labels(d).and_then(|mut l| l.next()).map_or(0, |l| l.offset())));
     Loaded { sources, domains, problems: loaded_problems, diagnostics }
 }
+
+/// Reads the problems of one more source against a domain compiled before, so that an embedder
+/// plans many problems without compiling the domain again. As [`load`] does, an HDDL problem
+/// that names another domain is read against this one, with a warning; any other problem for
+/// another domain is an error. Returns the problems that checked and every diagnostic.
+pub fn load_problems(domain: &CompiledDomain, source: &Source, hooks: &Hooks) -> (Vec<ir::Problem>, Vec<HtncError>) {
+    let parsed = syntax::parse(source);
+    let mut diagnostics: Vec<HtncError> = parsed.errors.into_iter().map(Into::into).collect();
+    let mut problems = Vec::new();
+    let name = domain.domain.name.as_str();
+    for p in &parsed.file.problems {
+        if *p.domain.text != *name {
+            let (problem, named, span) = (p.name.text.clone(), p.domain.text.clone(), p.domain.span);
+            if p.language != Language::Hddl {
+                let help = format!("this domain is `{name}`: name it in the problem");
+                diagnostics.push(check::CheckError::UnknownDomain { problem, name: named, span, help }.into());
+                continue;
+            }
+            diagnostics
+                .push(check::CheckError::ProblemDomainName { problem, named, domain: name.to_string(), span }.into());
+        }
+        match check::lower_problem(p, &domain.domain, hooks) {
+            Ok(problem) => problems.push(problem),
+            Err(errs) => diagnostics.extend(errs.into_iter().map(Into::into)),
+        }
+    }
+    (problems, diagnostics)
+}

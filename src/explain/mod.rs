@@ -36,7 +36,7 @@ use crate::ir::Domain;
 use crate::logic::EvalError;
 
 /// The parsimony criteria of the paper (copct's names in brackets).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
 pub enum Parsimony {

@@ -1,0 +1,72 @@
+"""The extension module: sources as (name, text) pairs, answers as the CLI's JSON text."""
+
+from typing import Any, Callable, Dict, Iterable, List, Optional, Tuple
+
+__version__: str
+
+Text = Tuple[str, str]
+
+class HtncError(Exception):
+    code: Optional[str]
+    message: str
+    labels: List[Dict[str, Any]]
+    severity: str
+    help: Optional[str]
+    file: str
+    rendered: str
+    diagnostics: List[Dict[str, Any]]
+
+class Domain:
+    @property
+    def name(self) -> str: ...
+    @property
+    def source_name(self) -> str: ...
+    def explain(
+        self,
+        observations: Text,
+        parsimony: str,
+        max_covers: int,
+        timeout: Optional[float],
+        max_nodes: Optional[int],
+        max_interleave: Optional[int],
+        prefix: bool,
+        problem: Optional[Text],
+        problem_name: Optional[str],
+    ) -> str: ...
+    def plan(
+        self,
+        problem: Text,
+        name: Optional[str],
+        plans: int,
+        seed: Optional[int],
+        timeout: Optional[float],
+        max_depth: Optional[int],
+        final_state: bool,
+    ) -> str: ...
+    def causes(self) -> str: ...
+    def planner(self) -> str: ...
+    def imitate(
+        self, demo: Text, scene: Text, demo_scene: Optional[Text], profile: Optional[Text], timeout: Optional[float]
+    ) -> str: ...
+    def evaluate(
+        self,
+        corpus: str,
+        common_state: Optional[str],
+        limit: Optional[int],
+        skip: int,
+        timeout_per_session: Optional[float],
+        jobs: int,
+    ) -> str: ...
+
+def compile(
+    name: str, text: str, hooks: Optional[Dict[str, Tuple[Callable[..., Any], str, Any]]] = None
+) -> Tuple[Domain, List[Tuple[str, str]]]: ...
+def copct_explain(
+    causes: Callable[[Tuple[Any, ...]], Iterable[Any]],
+    w: Tuple[Any, ...],
+    m: Optional[int],
+    verbose: bool,
+    timeout: Optional[float],
+    max_tlcovs: int,
+    covers: bool,
+) -> Tuple[str, List[Tuple[Any, ...]], Dict[Tuple[int, int], set]]: ...

@@ -1,0 +1,131 @@
+"""The package's API answers what the CLI's JSON answers, reads every form of input, and
+reports bad input as HtncError with the diagnostic's fields."""
+
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+
+import htnc
+from conftest import ROOT, corpora
+
+CLI = ROOT / "target" / "release" / "htnc"
+
+
+def cli_json(*args):
+    """The CLI's JSON for the same call (the release binary `cargo test --release` builds)."""
+    if not CLI.exists():
+        pytest.skip(f"NOTICE: {CLI} is not built (run `cargo build --release`); the CLI comparison is skipped")
+    out = subprocess.run([str(CLI), *map(str, args), "--format", "json"], capture_output=True, text=True, cwd=ROOT)
+    return json.loads(out.stdout)
+
+
+def test_explain_equals_the_cli_for_a_path_a_dict_and_a_json_string():
+    toy = htnc.load(ROOT / "domains/toy.htn")
+    obs = ROOT / "examples/toy-gmr.json"
+    expected = cli_json("explain", "domains/toy.htn", obs, "--parsimony", "top-level")
+    assert toy.explain(obs, parsimony="top-level") == expected
+    assert toy.explain(str(obs), parsimony="top-level") == expected
+    assert toy.explain(json.loads(obs.read_text()), parsimony="top-level") == expected
+    assert toy.explain(obs.read_text(), parsimony="top-level") == expected
+    assert expected["counts"]["top_level"] == 3
+
+
+def test_explain_reads_s_expression_observations_and_bounds_the_covers_listed():
+    blocks = htnc.load(str(ROOT / "domains/blocks.htn"))
+    expected = cli_json("explain", "domains/blocks.htn", "examples/blocks-tower.obs")
+    assert blocks.explain((ROOT / "examples/blocks-tower.obs").read_text()) == expected
+    few = htnc.load(ROOT / "domains/toy.htn").explain(ROOT / "examples/toy-gmr.json", "top-level", max_covers=1)
+    assert len(few["covers"]) == 1 and few["counts"]["top_level"] == 3
+
+
+def test_plan_a_problem_file_and_a_state_with_tasks():
+    blocks = htnc.load(ROOT / "domains/blocks.htn")
+    expected = cli_json("plan", "domains/blocks.htn", "examples/blocks-problem.htn")
+    assert blocks.plan(ROOT / "examples/blocks-problem.htn") == expected
+    state = [["ontable", "a"], ["ontable", "b"], ["on", "c", "a"], ["handempty"]]
+    mine = blocks.plan(state, tasks=[["move", "a", "b"], ["move", "c", "a"]])
+    assert mine["plans"][0]["actions"] == expected["plans"][0]["actions"]
+    several = blocks.plan(state, tasks=[["move", "a", "b"]], all=3)
+    assert several == cli_json("plan", "domains/blocks.htn", _problem_file(state, "(move a b)"), "--all", "3")
+    assert blocks.plan(state, tasks=[["move", "a", "b"]], seed=7)["status"] == "found"
+
+
+def _problem_file(state, tasks, _dir=[]):
+    import tempfile
+
+    facts = " ".join("(" + " ".join(f) + ")" for f in state)
+    path = Path(tempfile.mkdtemp()) / "p.htn"
+    path.write_text(f"(defproblem python blocks ({facts}) ({tasks}))")
+    return path
+
+
+def test_the_compiled_tables_equal_compile_emit():
+    monroe = htnc.load(ROOT / "domains/monroe.htn")
+    assert monroe.causes() == cli_json("compile", "domains/monroe.htn", "--emit", "causes")
+    assert monroe.planner() == cli_json("compile", "domains/monroe.htn", "--emit", "planner")
+
+
+def test_imitate_the_bundled_dock_demo():
+    expected = cli_json("imitate", "domains/baxter.htn", "examples/dock-demo.json", "examples/dock-scene.json")
+    assert htnc.imitate(ROOT / "domains/baxter.htn", ROOT / "examples/dock-demo.json", ROOT / "examples/dock-scene.json") == expected
+    assert expected["status"] == "found"
+
+
+def test_evaluate_a_slice_of_the_monroe_corpus():
+    monroe = corpora() / "monroe"
+    if not monroe.is_dir():
+        pytest.skip(f"NOTICE: {monroe} is absent; the corpus evaluation is skipped")
+    report = htnc.evaluate(
+        ROOT / "domains/monroe.htn", monroe / "monroe-shop3.jsonl", common_state=monroe / "common-state.json", limit=20
+    )
+    assert report["sessions"] == 20 and report["completed"] == 20
+    assert report["truth_in_top_level"]["count"] == 20
+
+
+def test_a_diagnostic_raises_htnc_error_with_its_fields():
+    with pytest.raises(htnc.HtncError) as e:
+        htnc.load("(defdomain bad ((:method (p) () ((q)))))")
+    err = e.value
+    assert err.code == "htnc::check::unknown_task"
+    assert err.message == "unknown task `q`"
+    assert err.labels[0]["start"] == {"offset": 34, "line": 1, "column": 35}
+    assert "no operator or method defines this" in err.rendered and str(err) == err.rendered
+    assert err.diagnostics[0]["code"] == err.code
+
+
+def test_bad_observations_name_the_step():
+    toy = htnc.load(ROOT / "domains/toy.htn")
+    with pytest.raises(htnc.HtncError) as e:
+        toy.explain({"actions": [["!g"], ["!nope"]]})
+    assert "nope" in e.value.message and e.value.labels
+
+
+def test_a_warning_is_a_python_warning():
+    # SHOP2 accepts a branch whose subtask nothing defines; htnc warns.
+    with pytest.warns(htnc.HtncWarning) as caught:
+        htnc.load("(defdomain w ((:operator (!a) () () ()) (:method (p) () ((q)))))", name="w.lisp")
+    [w] = caught
+    assert w.message.diagnostic["code"] == "htnc::check::undefined_task"
+
+
+def test_bad_arguments_are_value_errors():
+    toy = htnc.load(ROOT / "domains/toy.htn")
+    with pytest.raises(ValueError, match="no parsimony criterion"):
+        toy.explain(ROOT / "examples/toy-gmr.json", parsimony="fewest")
+    with pytest.raises(ValueError, match="timeout"):
+        toy.explain(ROOT / "examples/toy-gmr.json", timeout=-1)
+    with pytest.raises(ValueError, match="cannot be written as a symbol"):
+        toy.plan([], tasks=[["t", "two words"]])
+    with pytest.raises(FileNotFoundError):
+        htnc.load("no/such/domain.htn")
+
+
+def test_a_timeout_answers_timed_out():
+    toy = htnc.load(ROOT / "domains/toy.htn")
+    long = {"actions": [[a] for a in ["!g", "!m", "!r"] * 200]}
+    out = toy.explain(long, parsimony="top-level", timeout=0)
+    assert out["status"] == "timed-out"
