@@ -14,6 +14,7 @@ starts (and the end), and per root the shortest and longest causal chain and the
 
 from __future__ import annotations
 
+import gc
 import time
 from typing import Any, Callable, Dict, Hashable, Iterable, List, Optional, Set, Tuple
 
@@ -48,7 +49,20 @@ def explain(
     """Every top-level cover of ``w``: ``(status, tlcovs, g)``, status ``"Success"``,
     ``"Timed out"`` or ``"Maxed out"`` (more than ``max_tlcovs`` covers; the list then holds
     ``max_tlcovs + 1``). ``M`` bounds the length of a child sequence (default ``len(w)``)."""
-    return _htnc.copct_explain(causes, tuple(w), M, verbose, timeout, max_tlcovs, True)
+    return _without_gc(causes, tuple(w), M, verbose, timeout, max_tlcovs, True)
+
+
+def _without_gc(*args: Any) -> Any:
+    """The extension's call with Python's cycle collector paused: building thousands of result
+    tuples otherwise triggers collections that take most of the time (UM: 8,192 covers), and
+    nothing made here is a cycle."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        return _htnc.copct_explain(*args)
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def singletonSubCovers(
@@ -59,7 +73,7 @@ def singletonSubCovers(
     timeout: Optional[float] = 300,
 ) -> Tuple[bool, Table]:
     """The table of singleton sub-covers alone: ``(finished, g)``."""
-    status, _, g = _htnc.copct_explain(causes, tuple(w), M, verbose, timeout, 0, False)
+    status, _, g = _without_gc(causes, tuple(w), M, verbose, timeout, 0, False)
     return status != "Timed out", g
 
 
