@@ -11,6 +11,11 @@ pub fn closest<S: AsRef<str>>(name: &str, candidates: impl IntoIterator<Item = S
     };
     let mut best: Option<(usize, S)> = None;
     for candidate in candidates {
+        // Each edit changes the length by at most one: a candidate whose length differs by
+        // more than `allowed` cannot be close, and costs no distance computation.
+        if candidate.as_ref().chars().count().abs_diff(len) > allowed {
+            continue;
+        }
         let d = strsim::osa_distance(name, candidate.as_ref());
         if d > 0 && d <= allowed && best.as_ref().is_none_or(|(b, _)| d < *b) {
             best = Some((d, candidate));
