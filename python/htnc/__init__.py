@@ -14,7 +14,7 @@ import os
 import re
 import warnings
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union, cast
 
 from . import _htnc
 from ._htnc import HtncError
@@ -57,6 +57,11 @@ def _source(obj: Any, what: str, default_name: str) -> Tuple[str, str]:
     if isinstance(obj, (Mapping, list, tuple)):
         return default_name, json.dumps(obj)
     raise TypeError(f"{what} must be a path, a text, or (JSON) a dict or list, not {type(obj).__name__}")
+
+
+def _json(text: str) -> Dict[str, Any]:
+    """An answer of the extension (always a JSON object)."""
+    return cast(Dict[str, Any], json.loads(text))
 
 
 def _path(obj: Union[str, "os.PathLike[str]", None]) -> Optional[str]:
@@ -147,7 +152,7 @@ class Domain:
             prob,
             problem_name,
         )
-        return json.loads(out)
+        return _json(out)
 
     def plan(
         self,
@@ -174,15 +179,15 @@ class Domain:
             network = " ".join(_atom(t, f"task {i}") for i, t in enumerate(tasks))
             problem = ("<problem>", f"(defproblem python {self.name} ({facts}) ({network}))")
         out = self._compiled.plan(problem, name, 1 if all is None else all, seed, timeout, max_depth, final_state)
-        return json.loads(out)
+        return _json(out)
 
     def causes(self) -> Dict[str, Any]:
         """``htnc compile --emit causes --format json``: the inverted table EXPLAIN uses."""
-        return json.loads(self._compiled.causes())
+        return _json(self._compiled.causes())
 
     def planner(self) -> Dict[str, Any]:
         """``htnc compile --emit planner --format json``: the forward decomposition table."""
-        return json.loads(self._compiled.planner())
+        return _json(self._compiled.planner())
 
     def imitate(
         self,
@@ -205,7 +210,7 @@ class Domain:
             None if profile is None else _source(profile, "profile", "<profile>"),
             timeout,
         )
-        return json.loads(out)
+        return _json(out)
 
     def evaluate(
         self,
@@ -219,7 +224,7 @@ class Domain:
         """``htnc eval --output``: explain every session of a plan corpus (JSON lines) and
         score it against its goal; the report as a dict."""
         out = self._compiled.evaluate(os.fspath(corpus), _path(common_state), limit, skip, timeout_per_session, jobs)
-        return json.loads(out)
+        return _json(out)
 
 
 def load(path_or_text: SourceLike, hooks: Optional[HooksLike] = None, *, name: Optional[str] = None) -> Domain:

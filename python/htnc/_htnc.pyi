@@ -1,6 +1,6 @@
 """The extension module: sources as (name, text) pairs, answers as the CLI's JSON text."""
 
-from typing import Any, Callable, Dict, Iterable, List, Optional, Tuple
+from typing import Any, Callable, Dict, Iterable, List, Optional, Set, Tuple
 
 __version__: str
 
@@ -69,4 +69,4 @@ def copct_explain(
     timeout: Optional[float],
     max_tlcovs: int,
     covers: bool,
-) -> Tuple[str, List[Tuple[Any, ...]], Dict[Tuple[int, int], set]]: ...
+) -> Tuple[str, List[Tuple[Any, ...]], Dict[Tuple[int, int], Set[Any]]]: ...

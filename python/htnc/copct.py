@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import gc
 import time
-from typing import Any, Callable, Dict, Hashable, Iterable, List, Optional, Set, Tuple
+from typing import Any, Callable, Dict, Hashable, Iterable, List, Optional, Set, Tuple, cast
 
 from . import _htnc
 
@@ -49,7 +49,7 @@ def explain(
     """Every top-level cover of ``w``: ``(status, tlcovs, g)``, status ``"Success"``,
     ``"Timed out"`` or ``"Maxed out"`` (more than ``max_tlcovs`` covers; the list then holds
     ``max_tlcovs + 1``). ``M`` bounds the length of a child sequence (default ``len(w)``)."""
-    return _without_gc(causes, tuple(w), M, verbose, timeout, max_tlcovs, True)
+    return cast(Tuple[str, List[TLCover], Table], _without_gc(causes, tuple(w), M, verbose, timeout, max_tlcovs, True))
 
 
 def _without_gc(*args: Any) -> Any:
@@ -157,7 +157,7 @@ def irredundantTLCovers(tlcovs: List[TLCover], timeout: Optional[float] = 300) -
     started = time.perf_counter()
     roots = list(dict.fromkeys(t[0] for t in tlcovs))
     trie = _trie(roots)
-    redundant = set()
+    redundant: Set[Tuple[Any, ...]] = set()
     for i, u in enumerate(roots):
         if timeout is not None and time.perf_counter() - started > timeout:
             done = set(roots[:i]) - redundant
