@@ -252,4 +252,19 @@ fn timings_say_where_the_time_went() {
     ]);
     let json: serde_json::Value = serde_json::from_str(&run.stdout).expect("JSON");
     assert!(json["timings"]["imitate"].as_f64().is_some(), "{}", json["timings"]);
+    let run = common::htnc(&["recognize", "domains/blocks.htn", "examples/blocks-tower.json", "--timings"]);
+    let last = run.stdout.lines().last().unwrap_or_default();
+    assert!(last.starts_with("timings: read ") && last.contains(", recognize ") && last.ends_with(" s"), "{last}");
+    let run = common::htnc(&[
+        "recognize",
+        "domains/blocks.htn",
+        "examples/blocks-tower.json",
+        "--timings",
+        "--format",
+        "json",
+    ]);
+    let json: serde_json::Value = serde_json::from_str(&run.stdout).expect("JSON");
+    for phase in ["read", "compile", "recognize", "render"] {
+        assert!(json["timings"][phase].as_f64().is_some(), "{phase}: {}", json["timings"]);
+    }
 }

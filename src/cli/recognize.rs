@@ -41,11 +41,18 @@ pub struct Recognize {
     /// Output format.
     #[arg(long, value_enum, default_value = "text")]
     format: Format,
+    /// Also report seconds per phase (read, compile, recognize, render): a text line, or
+    /// `timings` in the JSON.
+    #[arg(long)]
+    timings: bool,
 }
 
 impl Recognize {
     pub fn run(self) -> Result<ExitCode, CliError> {
-        let Some(loaded) = common::load_domain(&self.domain)? else { return Ok(ExitCode::from(1)) };
+        let mut timings = common::Timings::start();
+        let Some(loaded) = common::load_domain_timed(&self.domain, None, &mut timings)? else {
+            return Ok(ExitCode::from(1));
+        };
         let d = &loaded.domains[0];
         let model = match &self.priors {
             Some(p) => read_model(&d.domain, p)?,
@@ -55,6 +62,7 @@ impl Recognize {
         let Some((obs, goal)) = read_input(&loaded, d, &self.observations, &common_state)? else {
             return Ok(ExitCode::from(1));
         };
+        timings.lap("read");
         let options = RecognizeOptions { timeout: self.timeout, max_interleave: self.max_interleave };
         let recognition = match recognize::recognize(&d.domain, &d.causes, &obs, &model, &options) {
             Ok(r) => r,
@@ -63,13 +71,19 @@ impl Recognize {
                 return Ok(ExitCode::from(1));
             }
         };
+        timings.lap("recognize");
         let truth = goal.map(|g| recognition.goals.iter().position(|c| c.intention.agrees(&g)));
         let view = View { domain: &d.domain, recognition: &recognition, top: self.top, truth };
-        let out = match self.format {
+        let mut out = match self.format {
+            Format::Json if self.timings => timings.json_with(view.json()),
             Format::Json => common::json(&view.json()),
             Format::Text => view.text(),
             Format::Dot => return Err(CliError::Usage("recognize prints text or json".to_string())),
         };
+        if self.timings && self.format == Format::Text {
+            timings.lap("render");
+            out.push_str(&timings.text());
+        }
         common::print(&out)?;
         Ok(ExitCode::SUCCESS)
     }
