@@ -63,8 +63,11 @@ pub(super) fn parents(
             children.iter().map(|&c| table.node(c).start as usize).collect()
         };
         let (early, late) = elided_order(&eval, env, method, e, base, &place);
-        let fixed: Vec<bool> =
-            method.head.iter().map(|h| eval.try_value(env, h, base).is_ok_and(|v| v.is_some())).collect();
+        // Only an unfinished parent merges its satisfiers, on the arguments the children leave open.
+        let fixed: Vec<bool> = match place.pending_after {
+            Some(_) => method.head.iter().map(|h| eval.try_value(env, h, base).is_ok_and(|v| v.is_some())).collect(),
+            None => Vec::new(),
+        };
         let matched = Matched { e, deferred: &deferred, early: &early, late: &late, base, fixed: &fixed };
         for &at in place.reductions {
             // An empty subtask of a parent that may interleave stands where the parent was
@@ -124,7 +127,8 @@ struct Matched<'m> {
     early: &'m [usize],
     late: &'m [usize],
     base: usize,
-    /// Which head arguments the children fix (the same in every satisfier).
+    /// For an unfinished parent, which head arguments the children fix (the same in every
+    /// satisfier); empty otherwise.
     fixed: &'m [bool],
 }
 
