@@ -2,9 +2,8 @@
 reports bad input as HtncError with the diagnostic's fields."""
 
 import json
-import os
-import shutil
 import subprocess
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -54,9 +53,8 @@ def test_plan_a_problem_file_and_a_state_with_tasks():
     assert blocks.plan(state, tasks=[["move", "a", "b"]], seed=7)["status"] == "found"
 
 
-def _problem_file(state, tasks, _dir=[]):
-    import tempfile
-
+def _problem_file(state, tasks):
+    """The same problem as a file, for the CLI."""
     facts = " ".join("(" + " ".join(f) + ")" for f in state)
     path = Path(tempfile.mkdtemp()) / "p.htn"
     path.write_text(f"(defproblem python blocks ({facts}) ({tasks}))")
