@@ -133,12 +133,14 @@ class Domain:
         prefix: bool = False,
         problem: Optional[SourceLike] = None,
         problem_name: Optional[str] = None,
+        priors: Optional[SourceLike] = None,
     ) -> Dict[str, Any]:
         """``htnc explain --format json``: the top-level covers of the observations, pruned by
         ``parsimony`` (``top-level``, ``min-cardinality``, ``irredundancy``, ``max-depth``,
         ``minimax-depth``, ``min-forest-size``, ``max-forest-size``, ``min-parameters``,
         ``most-probable``). ``max_covers`` bounds the covers listed (default 1000, as the CLI;
-        the counts stay exact); ``timeout`` is in seconds. Ctrl-C raises KeyboardInterrupt."""
+        the counts stay exact); ``timeout`` is in seconds; ``priors`` (a file of ``htnc priors``)
+        weighs ``most-probable``. Ctrl-C raises KeyboardInterrupt."""
         obs = _source(observations, "observations", "<observations>")
         prob = None if problem is None else _source(problem, "problem", "<problem>")
         out = self._compiled.explain(
@@ -151,6 +153,29 @@ class Domain:
             prefix,
             prob,
             problem_name,
+            None if priors is None else _source(priors, "priors", "<priors>.json"),
+        )
+        return _json(out)
+
+    def recognize(
+        self,
+        observations: ObservationsLike,
+        priors: Optional[SourceLike] = None,
+        top: int = 10,
+        timeout: Optional[float] = None,
+        *,
+        common_state: Union[str, "os.PathLike[str]", None] = None,
+        max_interleave: Optional[int] = None,
+    ) -> Dict[str, Any]:
+        """``htnc recognize --format json``: the goals a plan prefix may serve, most probable
+        first (``priors`` from ``htnc priors``; uniform method choice without)."""
+        out = self._compiled.recognize(
+            _source(observations, "observations", "<observations>"),
+            None if priors is None else _source(priors, "priors", "<priors>.json"),
+            top,
+            timeout,
+            _path(common_state),
+            max_interleave,
         )
         return _json(out)
 

@@ -32,6 +32,16 @@ class Domain:
         prefix: bool,
         problem: Optional[Text],
         problem_name: Optional[str],
+        priors: Optional[Text],
+    ) -> str: ...
+    def recognize(
+        self,
+        observations: Text,
+        priors: Optional[Text],
+        top: int,
+        timeout: Optional[float],
+        common_state: Optional[str],
+        max_interleave: Optional[int],
     ) -> str: ...
     def plan(
         self,

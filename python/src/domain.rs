@@ -95,6 +95,17 @@ impl Domain {
         })
     }
 
+    /// Method-choice probabilities from a priors file (`htnc priors`), if given.
+    fn model(&self, priors: Option<Text>) -> PyResult<Option<explain::Model>> {
+        priors
+            .map(|(name, text)| {
+                eval::priors::read_model(&self.compiled().domain, &text).map_err(|m| {
+                    PyValueError::new_err(format!("{name}: {m} (write it with `htnc priors DOMAIN CORPUS -o FILE`)"))
+                })
+            })
+            .transpose()
+    }
+
     /// The problem of this source (the one named, or its only one).
     fn problem(&self, py: Python<'_>, source: &Source, name: Option<&str>) -> PyResult<htnc::ir::Problem> {
         let (mut problems, diagnostics) = load_problems(self.compiled(), source, &self.hooks);
@@ -137,7 +148,7 @@ impl Domain {
     }
 
     /// `htnc explain --format json`.
-    #[pyo3(signature = (observations, parsimony, max_covers, timeout, max_nodes, max_interleave, prefix, problem, problem_name))]
+    #[pyo3(signature = (observations, parsimony, max_covers, timeout, max_nodes, max_interleave, prefix, problem, problem_name, priors))]
     #[allow(clippy::too_many_arguments)]
     fn explain(
         &self,
@@ -151,7 +162,9 @@ impl Domain {
         prefix: bool,
         problem: Option<Text>,
         problem_name: Option<String>,
+        priors: Option<Text>,
     ) -> PyResult<String> {
+        let model = self.model(priors)?;
         let parsimony: Parsimony = serde_json::from_value(serde_json::Value::String(parsimony.to_string()))
             .map_err(|_| PyValueError::new_err(format!("`{parsimony}` is no parsimony criterion")))?;
         let background = match problem {
@@ -171,7 +184,7 @@ impl Domain {
             ..defaults
         };
         let d = self.compiled();
-        let result = interruptible(py, || explain::explain(&d.domain, &d.causes, &obs, &options))?;
+        let result = interruptible(py, || explain::explain_with(&d.domain, &d.causes, &obs, &options, model.as_ref()))?;
         let explanation = result.map_err(|e| raise(py, &vec![(&e as &dyn Diagnostic, self.source())]))?;
         let view = htnc::output::explanation::View {
             domain: &d.domain,
@@ -218,6 +231,35 @@ impl Domain {
             outcome: &outcome,
             stats: None,
         };
+        to_json(view.json())
+    }
+
+    /// `htnc recognize --format json`, on observations (a plan prefix).
+    #[pyo3(signature = (observations, priors, top, timeout, common_state, max_interleave))]
+    #[allow(clippy::too_many_arguments)]
+    fn recognize(
+        &self,
+        py: Python<'_>,
+        observations: Text,
+        priors: Option<Text>,
+        top: usize,
+        timeout: Option<f64>,
+        common_state: Option<String>,
+        max_interleave: Option<usize>,
+    ) -> PyResult<String> {
+        let d = self.compiled();
+        let model = self.model(priors)?.unwrap_or_else(|| explain::Model::uniform(&d.domain));
+        let common = match &common_state {
+            Some(p) => eval::read_facts(Path::new(p))
+                .map_err(|e| raise(py, &vec![(&e as &dyn Diagnostic, &Source::new("", ""))]))?,
+            None => Vec::new(),
+        };
+        let obs = self.observations(py, &Source::new(observations.0, observations.1), &common)?;
+        let options = htnc::recognize::RecognizeOptions { timeout: seconds(timeout)?, max_interleave };
+        let recognition =
+            interruptible(py, || htnc::recognize::recognize(&d.domain, &d.causes, &obs, &model, &options))?
+                .map_err(|e| raise(py, &vec![(&e as &dyn Diagnostic, self.source())]))?;
+        let view = htnc::output::recognition::View { domain: &d.domain, recognition: &recognition, top, truth: None };
         to_json(view.json())
     }
 

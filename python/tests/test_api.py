@@ -127,3 +127,44 @@ def test_a_timeout_answers_timed_out():
     long = {"actions": [[a] for a in ["!g", "!m", "!r"] * 200]}
     out = toy.explain(long, parsimony="top-level", timeout=0)
     assert out["status"] == "timed-out"
+
+
+def test_recognize_equals_the_cli():
+    blocks = htnc.load(ROOT / "domains/blocks.htn")
+    expected = cli_json("recognize", "domains/blocks.htn", "examples/blocks-tower.json", "--top", "3")
+    assert blocks.recognize(ROOT / "examples/blocks-tower.json", top=3) == expected
+    assert expected["goals"]
+
+
+def test_priors_weigh_most_probable_and_recognition():
+    monroe = corpora() / "monroe"
+    if not monroe.is_dir():
+        pytest.skip(f"NOTICE: {monroe} is absent; priors from the corpus are skipped")
+    priors = Path(tempfile.mkdtemp()) / "priors.json"
+    common = monroe / "common-state.json"
+    if not CLI.exists():
+        pytest.skip(f"NOTICE: {CLI} is not built; `htnc priors` is needed to write a priors file")
+    subprocess.run(
+        [str(CLI), "priors", "domains/monroe.htn", str(monroe / "monroe-shop3.jsonl"), "--common-state", str(common),
+         "--limit", "50", "-o", str(priors)],
+        cwd=ROOT, check=True, capture_output=True,
+    )
+    session = json.loads((monroe / "monroe-shop3.jsonl").open().readline())
+    obs = {"init": session["init"], "actions": session["actions"][:3]}
+    obs_file = Path(tempfile.mkdtemp()) / "prefix.json"
+    obs_file.write_text(json.dumps(obs))
+    domain = htnc.load(ROOT / "domains/monroe.htn")
+    mine = domain.recognize(obs, priors=priors, common_state=common, top=5)
+    assert mine == cli_json(
+        "recognize", "domains/monroe.htn", obs_file, "--priors", priors, "--common-state", common, "--top", "5"
+    )
+    with pytest.raises(ValueError, match="htnc priors"):
+        domain.recognize(obs, priors={"format": "nope"}, common_state=common)
+    whole = {"init": session["init"] + json.loads(common.read_text()), "actions": session["actions"]}
+    whole_file = Path(tempfile.mkdtemp()) / "whole.json"
+    whole_file.write_text(json.dumps(whole))
+    explained = domain.explain(whole, parsimony="most-probable", priors=priors)
+    assert explained == cli_json(
+        "explain", "domains/monroe.htn", whole_file, "--parsimony", "most-probable", "--priors", priors
+    )
+    assert explained["covers"]
