@@ -20,6 +20,13 @@ pub fn interruptions() -> u64 {
     INTERRUPTS.load(Ordering::Relaxed)
 }
 
+/// A time limit of `seconds`: finite and at least 0, else `None`. A limit too large for a
+/// `Duration` is `Duration::MAX`, which [`Deadline::after`] reads as no deadline, since no clock
+/// would ever reach it.
+pub fn timeout(seconds: f64) -> Option<Duration> {
+    (seconds.is_finite() && seconds >= 0.0).then(|| Duration::try_from_secs_f64(seconds).unwrap_or(Duration::MAX))
+}
+
 /// When a computation must stop, if ever.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Deadline {

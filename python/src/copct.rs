@@ -16,6 +16,7 @@ use std::time::{Duration, Instant};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PySet, PyTuple};
 use rustc_hash::{FxHashMap, FxHashSet};
+use smallvec::SmallVec;
 
 /// An interned Python object (an observation or a cause).
 type Id = u32;
@@ -263,18 +264,13 @@ impl Explainer<'_> {
     /// Whether `u` (covering up to `end`) with the last roots before it are the children of a
     /// cover of the span from the first of them to `end`.
     fn mid_level(&self, roots: &[(usize, usize, Id, Stats)], end: usize, u: Id) -> bool {
-        let mut seq: Vec<Id> = vec![u];
-        let starts = roots.iter().rev().map(|r| r.0);
-        let first = roots.last().map_or(0, |r| r.1);
-        for (m, start) in std::iter::once(first).chain(starts).enumerate().take(self.max_children) {
-            if m > 0 {
-                seq.insert(0, roots[roots.len() - m].2);
-            }
-            if self.span(start, end).children.contains(seq.as_slice()) {
-                return true;
-            }
-        }
-        false
+        // `u` alone, then with the last root before it, …, up to M children in all.
+        (0..self.max_children.min(roots.len() + 1)).any(|m| {
+            let before = &roots[roots.len() - m..];
+            let start = before.first().map_or_else(|| roots.last().map_or(0, |r| r.1), |r| r.0);
+            let seq: SmallVec<[Id; 4]> = before.iter().map(|r| r.2).chain([u]).collect();
+            self.span(start, end).children.contains(seq.as_slice())
+        })
     }
 }
 

@@ -58,11 +58,9 @@ pub fn compile(
 fn seconds(timeout: Option<f64>) -> PyResult<Option<Duration>> {
     timeout
         .map(|t| {
-            if t.is_finite() && t >= 0.0 {
-                Ok(Duration::try_from_secs_f64(t).unwrap_or(Duration::MAX))
-            } else {
-                Err(PyValueError::new_err(format!("a timeout is a finite number of seconds, at least 0, not {t}")))
-            }
+            htnc::deadline::timeout(t).ok_or_else(|| {
+                PyValueError::new_err(format!("a timeout is a finite number of seconds, at least 0, not {t}"))
+            })
         })
         .transpose()
 }
@@ -299,7 +297,7 @@ impl Domain {
         let demo_source = Source::new(demo.0, demo.1);
         let demo_scene = match demo_scene {
             Some(s) => read_scene(s)?,
-            None => smile_scene(&demo_source, &profile).map_err(|e| fail(&e, &demo_source))?,
+            None => imitation::demo::recorded_scene(&demo_source, &profile).map_err(|e| fail(&e, &demo_source))?,
         };
         let scene = read_scene(scene)?;
         let obs = self.observations(py, &demo_source, &[])?;
@@ -330,8 +328,7 @@ impl Domain {
             Some(p) => eval::read_facts(Path::new(p)).map_err(|e| fail(std::slice::from_ref(&e)))?,
             None => Vec::new(),
         };
-        let mut sessions = eval::read_corpus(Path::new(&corpus), limit.map(|l| l + skip)).map_err(|e| fail(&e))?;
-        sessions.drain(..skip.min(sessions.len()));
+        let sessions = eval::read_corpus_from(Path::new(&corpus), skip, limit).map_err(|e| fail(&e))?;
         let options = eval::EvalOptions { timeout: seconds(timeout_per_session)?, jobs };
         let d = self.compiled();
         let started = Instant::now();
@@ -339,19 +336,4 @@ impl Domain {
             interruptible(py, || eval::evaluate(&d.domain, &d.causes, &common, &sessions, &options, &|| {}))?;
         to_json(eval::Report::new(&outcomes, started.elapsed().as_secs_f64(), eval::peak_memory()))
     }
-}
-
-/// The initial scene a SMILE demonstration records.
-fn smile_scene(demo: &Source, profile: &Profile) -> Result<Scene, imitation::ImitationError> {
-    let not_smile = || {
-        imitation::ImitationError::Demo(format!(
-            "{} is not a SMILE demonstration, so its scene is unknown: give demo_scene=",
-            demo.name
-        ))
-    };
-    let json: serde_json::Value = serde_json::from_str(&demo.text).map_err(|_| not_smile())?;
-    if !explain::smile::is_smile(&json) {
-        return Err(not_smile());
-    }
-    imitation::demo::scene(&json, profile)
 }

@@ -34,12 +34,11 @@ pub fn raise(py: Python<'_>, failure: &Failure<'_>) -> PyErr {
 fn fill(py: Python<'_>, err: &PyErr, rendered: &str, json: &[serde_json::Value]) -> PyResult<()> {
     let value = err.value(py);
     let all = crate::run::from_json(py, &serde_json::Value::Array(json.to_vec()))?;
-    let first = json.first().cloned().unwrap_or(serde_json::Value::Null);
-    let first = crate::run::from_json(py, &first)?;
+    let first = all.get_item(0).ok();
     for key in ["code", "message", "labels", "severity", "help", "file"] {
-        let v = match first.cast::<PyDict>() {
-            Ok(d) => d.get_item(key)?.map_or_else(|| py.None(), |v| v.unbind()),
-            Err(_) => py.None(),
+        let v = match first.as_ref().and_then(|f| f.cast::<PyDict>().ok()) {
+            Some(d) => d.get_item(key)?.map_or_else(|| py.None(), |v| v.unbind()),
+            None => py.None(),
         };
         value.setattr(key, v)?;
     }

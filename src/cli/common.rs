@@ -23,15 +23,12 @@ pub enum Format {
     Dot,
 }
 
-/// Parses a time limit in seconds (clap's value parser for every duration flag): a finite
-/// number, at least 0. A limit too large for a `Duration` becomes `Duration::MAX`, which the
-/// library reads as "no deadline", since no clock would ever reach it.
+/// Parses a time limit in seconds (clap's value parser for every duration flag), as
+/// [`htnc::deadline::timeout`] reads one.
 pub fn seconds(text: &str) -> Result<Duration, String> {
     let t: f64 = text.trim().parse().map_err(|_| format!("`{text}` is not a number of seconds"))?;
-    if !t.is_finite() || t < 0.0 {
-        return Err(format!("a time limit is a finite number of seconds, at least 0, not `{text}`"));
-    }
-    Ok(Duration::try_from_secs_f64(t).unwrap_or(Duration::MAX))
+    htnc::deadline::timeout(t)
+        .ok_or_else(|| format!("a time limit is a finite number of seconds, at least 0, not `{text}`"))
 }
 
 /// Reads a file as a source named by the path as given.

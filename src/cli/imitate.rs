@@ -104,15 +104,7 @@ fn demo_scene(demo: &Source, given: Option<&Path>, profile: &Profile) -> Result<
     if let Some(path) = given {
         return read_scene(path, profile);
     }
-    let json = match read_json(demo) {
-        Ok(j) => j,
-        Err(code) => return Ok(Err(code)),
-    };
-    if !htnc::explain::smile::is_smile(&json) {
-        let e = ImitationError::Demo(format!("{} is not a SMILE demonstration, so its scene is unknown", demo.name));
-        return Ok(Err(fail(&e, demo)));
-    }
-    Ok(demo::scene(&json, profile).map_err(|e| fail(&e, demo)))
+    Ok(demo::recorded_scene(demo, profile).map_err(|e| fail(&e, demo)))
 }
 
 macro_rules! or_exit {

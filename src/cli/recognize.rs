@@ -196,11 +196,8 @@ impl Priors {
 
 /// The corpus' sessions from `skip` on, at most `limit`; `None` after printing its errors.
 pub fn read_sessions(path: &Path, skip: usize, limit: Option<usize>) -> Option<Vec<eval::Session>> {
-    match eval::read_corpus(path, limit.map(|l| l + skip)) {
-        Ok(mut s) => {
-            s.drain(..skip.min(s.len()));
-            Some(s)
-        }
+    match eval::read_corpus_from(path, skip, limit) {
+        Ok(s) => Some(s),
         Err(errors) => {
             for e in &errors {
                 eprint!("{}", render(e, &htnc::Source::new("", ""), common::style()));

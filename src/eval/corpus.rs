@@ -163,6 +163,18 @@ pub fn read_corpus(path: &std::path::Path, limit: Option<usize>) -> Result<Vec<S
     parse_corpus(std::io::BufReader::new(file), &p, limit)
 }
 
+/// The corpus' sessions from `skip` on, at most `limit` of them (to evaluate on sessions held
+/// out from `htnc priors`); the skipped lines are checked too.
+pub fn read_corpus_from(
+    path: &std::path::Path,
+    skip: usize,
+    limit: Option<usize>,
+) -> Result<Vec<Session>, Vec<CorpusError>> {
+    let mut sessions = read_corpus(path, limit.map(|l| l + skip))?;
+    sessions.drain(..skip.min(sessions.len()));
+    Ok(sessions)
+}
+
 /// Reads up to `limit` sessions of JSON lines from a reader; `name` names it in errors.
 pub fn parse_corpus(reader: impl BufRead, name: &str, limit: Option<usize>) -> Result<Vec<Session>, Vec<CorpusError>> {
     let p = name.to_string();

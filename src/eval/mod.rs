@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
-pub use corpus::{CorpusError, Session, TrueTree, parse_corpus, read_corpus, read_facts};
+pub use corpus::{CorpusError, Session, TrueTree, parse_corpus, read_corpus, read_corpus_from, read_facts};
 pub use report::{Histogram, Report, TimeStats, peak_memory};
 pub use truth::Missed;
 

@@ -58,6 +58,20 @@ fn listed(json: &serde_json::Value, empty: &str) -> Result<Listed, ImitationErro
     Ok(Listed { objects, grasped, gripping })
 }
 
+/// The rebuilt initial scene of a demonstration's text, which must be a SMILE recording (any
+/// other observations record no scene).
+pub fn recorded_scene(demo: &crate::source::Source, profile: &Profile) -> Result<Scene, ImitationError> {
+    let json: serde_json::Value =
+        serde_json::from_str(&demo.text).map_err(|e| ImitationError::Demo(format!("{}: not JSON: {e}", demo.name)))?;
+    if !crate::explain::smile::is_smile(&json) {
+        return Err(ImitationError::Demo(format!(
+            "{} is not a SMILE demonstration, so its scene is unknown",
+            demo.name
+        )));
+    }
+    scene(&json, profile)
+}
+
 /// The rebuilt initial scene of a SMILE demonstration.
 pub fn scene(json: &serde_json::Value, profile: &Profile) -> Result<Scene, ImitationError> {
     let listed = listed(json, &canonical(&profile.agents.empty))?;
