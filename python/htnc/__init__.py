@@ -257,15 +257,11 @@ def load(path_or_text: SourceLike, hooks: Optional[HooksLike] = None, *, name: O
     holds a newline, is text). ``name`` names a text source (its extension picks the language:
     ``.hddl``, ``.lisp``/``.shop`` for SHOP2, else htnc's). ``hooks`` registers Python
     functions beside the built-in hooks: ``{"near": (fn, "test", 2)}``."""
-    path = None
-    if isinstance(path_or_text, str) and _is_text(path_or_text):
-        source = (name or "<domain>.htn", path_or_text)
-    else:
-        source = _source(path_or_text, "the domain", "<domain>.htn")
-        path = source[0]
+    source = _source(path_or_text, "the domain", name or "<domain>.htn")
+    from_text = isinstance(path_or_text, str) and _is_text(path_or_text)
     compiled, found = _htnc.compile(source[0], source[1], dict(hooks) if hooks else None)
     _warn(found)
-    return Domain(compiled, path)
+    return Domain(compiled, None if from_text else source[0])
 
 
 def _domain(domain: Union[Domain, SourceLike]) -> Domain:
