@@ -78,6 +78,12 @@ impl Count {
     }
 }
 
+impl From<u128> for Count {
+    fn from(n: u128) -> Count {
+        Count::Small(n)
+    }
+}
+
 impl From<usize> for Count {
     fn from(n: usize) -> Count {
         Count::Small(n as u128)

@@ -57,8 +57,8 @@ pub(super) fn parents(
     let mut result = unify_children(&eval, env, e, table, children, base, &mut deferred);
     if let Ok(true) = result {
         // Only an elided child needs to know where the kept ones start.
-        let child_starts: Vec<usize> = if e.elided.is_empty() {
-            Vec::new()
+        let child_starts: SmallVec<[usize; 8]> = if e.elided.is_empty() {
+            SmallVec::new()
         } else {
             children.iter().map(|&c| table.node(c).start as usize).collect()
         };
@@ -167,17 +167,18 @@ fn parents_in(
                         Err(err) => return Stop::fail(err),
                     }
                 }
-                let mut empty = Vec::with_capacity(e.elided.len());
-                for (_, template) in e.elided.iter().filter(|(i, _)| place.observed(*i)) {
-                    match template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>() {
-                        Ok(a) => empty.push(a),
-                        Err(err) => return Stop::fail(err),
-                    }
-                }
+                let observed = e.elided.iter().filter(|(i, _)| place.observed(*i));
+                let empty = observed.map(|(_, template)| {
+                    template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>()
+                });
+                let empty = match empty.collect::<Result<Box<[Args]>, _>>() {
+                    Ok(empty) => empty,
+                    Err(err) => return Stop::fail(err),
+                };
                 match earlier_branch_holds(&eval, env, e, &args, place.pending_after.is_some()) {
                     Ok(true) => {}
                     Ok(false) => {
-                        let parent = Parent { args, empty: empty.into() };
+                        let parent = Parent { args, empty };
                         if place.pending_after.is_some() {
                             // Unfinished: one parent, with the arguments the satisfiers do not
                             // agree on unknown; once every argument the children leave open is
@@ -296,6 +297,9 @@ fn elided_order(
     place: &Place<'_>,
 ) -> (SmallVec<[usize; 2]>, SmallVec<[usize; 2]>) {
     let in_head = |v: &crate::ir::VarId| method.head.iter().any(|h| matches!(h, Term::Var(x) if x == v));
+    if e.elided.is_empty() {
+        return Default::default();
+    }
     let known = |t: &Term| eval.try_value(env, t, base).is_ok_and(|v| v.is_some());
     (0..e.elided.len()).filter(|&i| place.observed(e.elided[i].0)).partition(|&i| {
         let args = &e.elided[i].1.args;

@@ -5,6 +5,7 @@ use std::cell::RefCell;
 use std::ops::ControlFlow;
 
 use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
 
 use crate::ir::{Domain, TaskId, TaskKind, TaskTemplate, Value};
 use crate::logic::{Env, Evaluator, Flow, State, Stop};
@@ -15,10 +16,13 @@ pub const MAX_EMPTY_DEPTH: usize = 64;
 /// The ground tasks being checked, outermost first. A task that needs itself to be empty
 /// has no finite empty decomposition that way: an empty tree that repeats a ground task on a
 /// path can be cut short to the inner one (every node of it is evaluated in the same state).
-pub type Chain = RefCell<Vec<(TaskId, Box<[Value]>)>>;
+pub type Chain = RefCell<Vec<(TaskId, GroundArgs)>>;
+
+/// A ground task's arguments, inline for the usual few (checks are made per derivation).
+pub type GroundArgs = SmallVec<[Value; 4]>;
 
 /// Whether a ground task is empty in the state before an observation, by that position.
-pub type Memo = RefCell<FxHashMap<(u32, TaskId, Box<[Value]>), bool>>;
+pub type Memo = RefCell<FxHashMap<(u32, TaskId, GroundArgs), bool>>;
 
 /// Whether a task is not followed down when looking for an empty decomposition: a primitive
 /// (never empty), or nested past [`MAX_EMPTY_DEPTH`].
@@ -73,7 +77,7 @@ fn empty_in(
     let eval = Evaluator::new(domain, s.state);
     // A ground task is empty or not: one way suffices, and looking for more would follow every
     // way a recursive task can be empty (exponentially many).
-    let args: Option<Box<[Value]>> = task.args.iter().map(|a| eval.try_value(env, a, caller).ok().flatten()).collect();
+    let args: Option<GroundArgs> = task.args.iter().map(|a| eval.try_value(env, a, caller).ok().flatten()).collect();
     let Some(args) = args else { return ways_empty(s, env, task, caller, depth, k) };
     let memo_key = (s.at, task.task, args);
     let known = s.memo.borrow().get(&memo_key).copied();

@@ -11,8 +11,11 @@ use rustc_hash::FxHashMap;
 use smallvec::SmallVec;
 
 use super::count::Count;
-use super::table::{Cx, Interrupted, Node, NodeId, Table};
-use crate::deadline::Deadline;
+use super::table::{Node, NodeId, Table};
+
+mod solve;
+
+pub use solve::build;
 
 /// Objectives that decompose over the roots of a cover.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -88,10 +91,8 @@ pub struct State {
     window: Window,
     /// Where its edges lie in `Graph::edges`.
     edges: std::ops::Range<u32>,
-    /// Number of top-level completions from here.
-    pub count: Count,
+    /// Each objective's optimum over the completions from here.
     best: [i64; 5],
-    best_count: [Count; 5],
 }
 
 /// The state graph.
@@ -103,7 +104,30 @@ pub struct Graph {
     edges: Vec<(NodeId, u32)>,
     /// States by position followed by window (looked up by slice, without allocating a key).
     index: FxHashMap<SmallVec<[NodeId; 5]>, u32>,
+    /// How many completions each state has, in all and attaining each optimum.
+    tallies: Tallies,
     n: u32,
+}
+
+/// The states' tallies, kept apart from the states so that the common case stays in machine
+/// integers: [`solve`] counts in `u128` and counts again exactly only if that overflows.
+#[derive(Clone, Debug)]
+enum Tallies {
+    Machine(Vec<Tally<u128>>),
+    Exact(Vec<Tally<Count>>),
+}
+
+impl Default for Tallies {
+    fn default() -> Tallies {
+        Tallies::Machine(Vec::new())
+    }
+}
+
+/// A state's number of completions, in all and attaining each objective's optimum.
+#[derive(Clone, Debug)]
+struct Tally<N> {
+    count: N,
+    best_count: [N; 5],
 }
 
 impl Graph {
@@ -115,13 +139,32 @@ impl Graph {
 
     /// Number of top-level covers.
     pub fn count(&self) -> Count {
-        self.states.first().map_or(Count::ZERO, |s| s.count.clone())
+        if self.states.is_empty() { Count::ZERO } else { self.completions(0, None) }
     }
 
     /// The optimum of an objective over top-level covers and how many covers attain it.
     pub fn optimum(&self, o: Objective) -> Option<(i64, Count)> {
         let s = self.states.first()?;
-        (!s.count.is_zero()).then(|| (s.best[o.index()], s.best_count[o.index()].clone()))
+        self.reaches_end(0).then(|| (s.best[o.index()], self.completions(0, Some(o))))
+    }
+
+    /// How many completions state `s` has (attaining the optimum of `objective`, or any).
+    fn completions(&self, s: u32, objective: Option<Objective>) -> Count {
+        fn of<N: Clone + Into<Count>>(t: &Tally<N>, objective: Option<Objective>) -> Count {
+            objective.map_or(&t.count, |o| &t.best_count[o.index()]).clone().into()
+        }
+        match &self.tallies {
+            Tallies::Machine(t) => of(&t[s as usize], objective),
+            Tallies::Exact(t) => of(&t[s as usize], objective),
+        }
+    }
+
+    /// Whether some path leads from state `s` to the end.
+    fn reaches_end(&self, s: u32) -> bool {
+        match &self.tallies {
+            Tallies::Machine(t) => t[s as usize].count != 0,
+            Tallies::Exact(t) => !t[s as usize].count.is_zero(),
+        }
     }
 
     /// Whether this sequence of roots is a top-level cover.
@@ -146,8 +189,7 @@ impl Graph {
         weight: &dyn Fn(NodeId) -> f64,
     ) -> Vec<(NodeId, f64)> {
         let mut ahead = vec![0.0; self.states.len()];
-        let mut order: Vec<u32> =
-            (0..self.states.len() as u32).filter(|&s| !self.states[s as usize].count.is_zero()).collect();
+        let mut order: Vec<u32> = (0..self.states.len() as u32).filter(|&s| self.reaches_end(s)).collect();
         order.sort_by_key(|&s| self.states[s as usize].pos);
         let mut last: Vec<(NodeId, f64)> = Vec::new();
         if let Some(start) = ahead.first_mut() {
@@ -180,7 +222,7 @@ impl Graph {
     /// The heaviest covers (a cover weighs the product of its roots' weights): the weight, how
     /// many covers have it (within a relative 1e-12), and the first `limit` of them.
     pub fn heaviest(&self, weight: &dyn Fn(NodeId) -> f64, limit: usize) -> Option<(f64, Count, Vec<Vec<NodeId>>)> {
-        self.states.first().filter(|s| !s.count.is_zero())?;
+        (!self.states.is_empty() && self.reaches_end(0)).then_some(())?;
         let mut order: Vec<u32> = (0..self.states.len() as u32).collect();
         order.sort_by_key(|&s| std::cmp::Reverse(self.states[s as usize].pos));
         let mut best = vec![0.0f64; self.states.len()];
@@ -247,7 +289,7 @@ impl Graph {
 
     /// Covers in order, lazily: all top-level ones, or those optimal for an objective.
     pub fn covers<'g>(&'g self, table: &'g Table, objective: Option<Objective>) -> CoverIter<'g> {
-        let stack = if self.count().is_zero() { Vec::new() } else { vec![(0, 0)] };
+        let stack = if !self.states.is_empty() && self.reaches_end(0) { vec![(0, 0)] } else { Vec::new() };
         CoverIter { graph: self, table, objective, stack, path: Vec::new() }
     }
 }
@@ -286,197 +328,5 @@ impl Iterator for CoverIter<'_> {
                 self.stack.push((t, 0));
             }
         }
-    }
-}
-
-/// Builds the state graph from the complete table.
-pub fn build(cx: &Cx<'_>, table: &Table, deadline: Deadline) -> Result<Graph, Interrupted> {
-    let n = cx.obs.len();
-    // Like the table, the graph holds a few states and edges per observation.
-    let graph = Graph {
-        n: n as u32,
-        states: Vec::with_capacity(4 * n + 1),
-        edges: Vec::with_capacity(4 * n),
-        index: FxHashMap::with_capacity_and_hasher(4 * n + 1, Default::default()),
-    };
-    let mut solver = Solver { cx, table, deadline, graph, ticks: 0 };
-    solver.solve()?;
-    Ok(solver.graph)
-}
-
-struct Solver<'a, 'c> {
-    cx: &'a Cx<'c>,
-    table: &'a Table,
-    deadline: Deadline,
-    graph: Graph,
-    ticks: u32,
-}
-
-/// A state whose successors are being explored (the explicit stack of the depth-first
-/// search, as deep as a cover has roots).
-struct Visit {
-    id: u32,
-    window: Window,
-    /// Roots starting at the state's position not yet tried.
-    roots: std::ops::Range<NodeId>,
-    /// The root whose successor state is being explored.
-    waiting: Option<NodeId>,
-    count: Count,
-    best: [i64; 5],
-    best_count: [Count; 5],
-    next: SmallVec<[(NodeId, u32); 8]>,
-}
-
-impl Visit {
-    /// Counts the covers that continue with `root` into state `sub`.
-    fn add(&mut self, table: &Table, root: NodeId, t: u32, sub: &State) {
-        if sub.count.is_zero() {
-            return;
-        }
-        let first = self.count.is_zero();
-        for o in OBJECTIVES {
-            let k = o.index();
-            let v = o.combine(o.root_value(table.node(root)), sub.best[k]);
-            if first || o.better(v, self.best[k]) {
-                self.best[k] = v;
-                self.best_count[k] = sub.best_count[k].clone();
-            } else if v == self.best[k] {
-                self.best_count[k].add(&sub.best_count[k]);
-            }
-        }
-        self.count.add(&sub.count);
-        self.next.push((root, t));
-    }
-}
-
-impl Solver<'_, '_> {
-    /// Explores every state reachable from the start, depth first, without recursion: a cover
-    /// of N single-observation roots is a path N states long.
-    fn solve(&mut self) -> Result<(), Interrupted> {
-        let mut stack = match self.state(0, &[])? {
-            (_, false) => return Ok(()),
-            (id, true) => vec![self.visit(id, 0, &[])],
-        };
-        while let Some(v) = stack.last_mut() {
-            let mut descend = None;
-            while let Some(root) = v.roots.next() {
-                // Roots follow one another: one whose subtree interleaves is no root.
-                let node = self.table.node(root);
-                if !node.is_contiguous() || !self.table.may_be_root(root) || self.mid_level(&v.window, root) {
-                    continue;
-                }
-                // The last `keep` of the window and the new root.
-                let keep = self.cx.causes.max_len.saturating_sub(1);
-                let mut w = Window::new();
-                if keep > 0 {
-                    w.extend_from_slice(&v.window[(v.window.len() + 1).saturating_sub(keep)..]);
-                    w.push(root);
-                }
-                let end = self.table.node(root).end;
-                match self.state(end, &w)? {
-                    (t, false) => v.add(self.table, root, t, &self.graph.states[t as usize]),
-                    (t, true) => {
-                        v.waiting = Some(root);
-                        descend = Some(self.visit(t, end, &w));
-                        break;
-                    }
-                }
-            }
-            if let Some(child) = descend {
-                stack.push(child);
-                continue;
-            }
-            let Some(done) = stack.pop() else { break };
-            let start = self.graph.edges.len() as u32;
-            self.graph.edges.extend(done.next.iter().copied());
-            let state = &mut self.graph.states[done.id as usize];
-            state.edges = start..self.graph.edges.len() as u32;
-            state.count = done.count;
-            state.best = done.best;
-            state.best_count = done.best_count;
-            if let Some(parent) = stack.last_mut()
-                && let Some(root) = parent.waiting.take()
-            {
-                parent.add(self.table, root, done.id, &self.graph.states[done.id as usize]);
-            }
-        }
-        Ok(())
-    }
-
-    /// The state at `pos` after `window`, and whether it is new and still to be explored
-    /// (a terminal state is complete at once).
-    fn state(&mut self, pos: u32, window: &[NodeId]) -> Result<(u32, bool), Interrupted> {
-        let mut key: SmallVec<[NodeId; 5]> = SmallVec::new();
-        key.push(pos);
-        key.extend_from_slice(window);
-        if let Some(&id) = self.graph.index.get(key.as_slice()) {
-            return Ok((id, false));
-        }
-        self.ticks += 1;
-        if self.ticks.is_multiple_of(256) && self.deadline.passed() {
-            return Err(Interrupted::TimedOut);
-        }
-        let id = self.graph.states.len() as u32;
-        let terminal = pos == self.graph.n;
-        let count = if terminal { Count::ONE } else { Count::ZERO };
-        self.graph.states.push(State {
-            pos,
-            window: Window::from_slice(window),
-            edges: 0..0,
-            count: count.clone(),
-            best: OBJECTIVES.map(|o| if terminal { o.identity() } else { 0 }),
-            best_count: std::array::from_fn(|_| count.clone()),
-        });
-        self.graph.index.insert(key, id);
-        Ok((id, !terminal))
-    }
-
-    /// A new state's exploration.
-    fn visit(&self, id: u32, pos: u32, window: &[NodeId]) -> Visit {
-        Visit {
-            id,
-            window: Window::from_slice(window),
-            roots: self.table.starting_at(pos as usize),
-            waiting: None,
-            count: Count::ZERO,
-            best: [0; 5],
-            best_count: std::array::from_fn(|_| Count::ZERO),
-            next: SmallVec::new(),
-        }
-    }
-
-    /// Whether appending `root` makes some window of ≤ M roots ending at it have a cause.
-    fn mid_level(&self, window: &[NodeId], root: NodeId) -> bool {
-        let m = self.cx.causes.max_len;
-        for len in 1..=m.min(window.len() + 1) {
-            let start = window.len() + 1 - len;
-            // Most windows match no child-name sequence at all: the trie says so without
-            // allocating a key.
-            let names = window[start..].iter().chain([&root]).map(|&n| self.table.node(n).intention.task);
-            let mut at = Some(self.cx.causes.root());
-            for name in names {
-                at = at.and_then(|p| self.cx.causes.step(p, name));
-            }
-            // A window that reaches the last observation may be the start of an unfinished
-            // parent's children (`--prefix`): any entry that starts with its names counts.
-            let to_end = self.table.node(root).end == self.graph.n;
-            let causes = self.cx.causes;
-            if at.is_none_or(|p| if to_end { causes.entries_under(p) } else { causes.entries_at(p) }.is_empty()) {
-                continue;
-            }
-            let mut seq: SmallVec<[NodeId; 8]> = SmallVec::from_slice(&window[start..]);
-            seq.push(root);
-            if self.table.has_cause(&seq) {
-                return true;
-            }
-        }
-        false
-    }
-}
-
-impl State {
-    /// The roots this state remembers (for inspection and tests).
-    pub fn window(&self) -> &[NodeId] {
-        &self.window
     }
 }

@@ -1,0 +1,265 @@
+//! Building the state graph: a depth-first search over states that counts, for each state,
+//! its completions and each objective's optimum over them.
+//!
+//! Counts are `u128` while they fit, which is nearly always; a sum that does not fit starts the
+//! search again with exact counts, so the hot structures never carry arbitrary precision.
+
+use std::collections::hash_map::Entry;
+use std::convert::Infallible;
+
+use smallvec::SmallVec;
+
+use super::{Graph, OBJECTIVES, State, Tallies, Tally, Window};
+use crate::deadline::Deadline;
+use crate::explain::count::Count;
+use crate::explain::table::{Cx, Interrupted, NodeId, Table};
+
+/// A count the search adds up.
+trait Number: Clone {
+    /// Why a sum cannot be represented.
+    type Overflow;
+    const ZERO: Self;
+    const ONE: Self;
+    fn is_zero(&self) -> bool;
+    fn add(&mut self, other: &Self) -> Result<(), Self::Overflow>;
+    fn into_tallies(tallies: Vec<Tally<Self>>) -> Tallies;
+}
+
+/// A sum past `u128::MAX`.
+struct Overflow;
+
+impl Number for u128 {
+    type Overflow = Overflow;
+    const ZERO: u128 = 0;
+    const ONE: u128 = 1;
+    fn is_zero(&self) -> bool {
+        *self == 0
+    }
+    fn add(&mut self, other: &u128) -> Result<(), Overflow> {
+        *self = self.checked_add(*other).ok_or(Overflow)?;
+        Ok(())
+    }
+    fn into_tallies(tallies: Vec<Tally<u128>>) -> Tallies {
+        Tallies::Machine(tallies)
+    }
+}
+
+impl Number for Count {
+    type Overflow = Infallible;
+    const ZERO: Count = Count::ZERO;
+    const ONE: Count = Count::ONE;
+    fn is_zero(&self) -> bool {
+        Count::is_zero(self)
+    }
+    fn add(&mut self, other: &Count) -> Result<(), Infallible> {
+        Count::add(self, other);
+        Ok(())
+    }
+    fn into_tallies(tallies: Vec<Tally<Count>>) -> Tallies {
+        Tallies::Exact(tallies)
+    }
+}
+
+/// Why a search stopped before the end.
+enum Stop<O> {
+    Interrupted(Interrupted),
+    Overflow(O),
+}
+
+/// Builds the state graph from the complete table.
+pub fn build(cx: &Cx<'_>, table: &Table, deadline: Deadline) -> Result<Graph, Interrupted> {
+    match Solver::<u128>::new(cx, table, deadline).solve() {
+        Ok(graph) => Ok(graph),
+        Err(Stop::Interrupted(i)) => Err(i),
+        Err(Stop::Overflow(Overflow)) => match Solver::<Count>::new(cx, table, deadline).solve() {
+            Ok(graph) => Ok(graph),
+            Err(Stop::Interrupted(i)) => Err(i),
+            Err(Stop::Overflow(never)) => match never {},
+        },
+    }
+}
+
+struct Solver<'a, 'c, N> {
+    cx: &'a Cx<'c>,
+    table: &'a Table,
+    deadline: Deadline,
+    graph: Graph,
+    tallies: Vec<Tally<N>>,
+    /// The edges of the states being explored, each state's above its parent's.
+    pending: Vec<(NodeId, u32)>,
+    ticks: u32,
+}
+
+/// A state whose successors are being explored (the explicit stack of the depth-first
+/// search, as deep as a cover has roots): indices only, so pushing and popping moves little.
+struct Visit {
+    id: u32,
+    /// Roots starting at the state's position not yet tried.
+    roots: std::ops::Range<NodeId>,
+    /// The root whose successor state is being explored.
+    waiting: Option<NodeId>,
+    /// Where this state's edges start in `Solver::pending`.
+    pending: usize,
+}
+
+impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
+    fn new(cx: &'a Cx<'c>, table: &'a Table, deadline: Deadline) -> Self {
+        let n = cx.obs.len();
+        // Like the table, the graph holds a few states and edges per observation.
+        let graph = Graph {
+            n: n as u32,
+            states: Vec::with_capacity(4 * n + 1),
+            edges: Vec::with_capacity(4 * n),
+            index: rustc_hash::FxHashMap::with_capacity_and_hasher(4 * n + 1, Default::default()),
+            tallies: Tallies::default(),
+        };
+        Solver { cx, table, deadline, graph, tallies: Vec::with_capacity(4 * n + 1), pending: Vec::new(), ticks: 0 }
+    }
+
+    /// Explores every state reachable from the start, depth first, without recursion: a cover
+    /// of N single-observation roots is a path N states long.
+    fn solve(mut self) -> Result<Graph, Stop<N::Overflow>> {
+        let mut stack = match self.state(0, &[])? {
+            (_, false) => Vec::new(),
+            (id, true) => vec![self.visit(id, 0)],
+        };
+        while let Some(v) = stack.last_mut() {
+            match self.advance(v)? {
+                Some(child) => stack.push(child),
+                None => {
+                    let Some(done) = stack.pop() else { break };
+                    self.finish(&done);
+                    if let Some(parent) = stack.last_mut()
+                        && let Some(root) = parent.waiting.take()
+                    {
+                        self.add(parent.id, root, done.id).map_err(Stop::Overflow)?;
+                    }
+                }
+            }
+        }
+        self.graph.tallies = N::into_tallies(self.tallies);
+        Ok(self.graph)
+    }
+
+    /// Tries `v`'s next roots until one leads to a state still to be explored (returned).
+    fn advance(&mut self, v: &mut Visit) -> Result<Option<Visit>, Stop<N::Overflow>> {
+        for root in v.roots.by_ref() {
+            // Roots follow one another: one whose subtree interleaves is no root.
+            let node = self.table.node(root);
+            let window = &self.graph.states[v.id as usize].window;
+            if !node.is_contiguous() || !self.table.may_be_root(root) || self.mid_level(window, root) {
+                continue;
+            }
+            // The last `keep` of the window and the new root.
+            let keep = self.cx.causes.max_len.saturating_sub(1);
+            let mut w = Window::new();
+            if keep > 0 {
+                w.extend_from_slice(&window[(window.len() + 1).saturating_sub(keep)..]);
+                w.push(root);
+            }
+            let end = node.end;
+            match self.state(end, &w)? {
+                (t, false) => self.add(v.id, root, t).map_err(Stop::Overflow)?,
+                (t, true) => {
+                    v.waiting = Some(root);
+                    return Ok(Some(self.visit(t, end)));
+                }
+            }
+        }
+        Ok(None)
+    }
+
+    /// Moves an explored state's edges into the graph.
+    fn finish(&mut self, done: &Visit) {
+        let start = self.graph.edges.len() as u32;
+        self.graph.edges.extend_from_slice(&self.pending[done.pending..]);
+        self.pending.truncate(done.pending);
+        self.graph.states[done.id as usize].edges = start..self.graph.edges.len() as u32;
+    }
+
+    /// Counts the covers that continue from state `into` with `root` into state `t`.
+    fn add(&mut self, into: u32, root: NodeId, t: u32) -> Result<(), N::Overflow> {
+        let sub = &self.tallies[t as usize];
+        if sub.count.is_zero() {
+            return Ok(());
+        }
+        let sub = sub.clone();
+        let sub_best = self.graph.states[t as usize].best;
+        let node = self.table.node(root);
+        let (best, tally) = (&mut self.graph.states[into as usize].best, &mut self.tallies[into as usize]);
+        let first = tally.count.is_zero();
+        for o in OBJECTIVES {
+            let k = o.index();
+            let v = o.combine(o.root_value(node), sub_best[k]);
+            if first || o.better(v, best[k]) {
+                best[k] = v;
+                tally.best_count[k] = sub.best_count[k].clone();
+            } else if v == best[k] {
+                tally.best_count[k].add(&sub.best_count[k])?;
+            }
+        }
+        tally.count.add(&sub.count)?;
+        self.pending.push((root, t));
+        Ok(())
+    }
+
+    /// The state at `pos` after `window`, and whether it is new and still to be explored
+    /// (a terminal state is complete at once).
+    fn state(&mut self, pos: u32, window: &[NodeId]) -> Result<(u32, bool), Stop<N::Overflow>> {
+        let mut key: SmallVec<[NodeId; 5]> = SmallVec::new();
+        key.push(pos);
+        key.extend_from_slice(window);
+        let id = self.graph.states.len() as u32;
+        match self.graph.index.entry(key) {
+            Entry::Occupied(known) => return Ok((*known.get(), false)),
+            Entry::Vacant(new) => new.insert(id),
+        };
+        self.ticks += 1;
+        if self.ticks.is_multiple_of(256) && self.deadline.passed() {
+            return Err(Stop::Interrupted(Interrupted::TimedOut));
+        }
+        let terminal = pos == self.graph.n;
+        let count = if terminal { N::ONE } else { N::ZERO };
+        self.graph.states.push(State {
+            pos,
+            window: Window::from_slice(window),
+            edges: 0..0,
+            best: OBJECTIVES.map(|o| if terminal { o.identity() } else { 0 }),
+        });
+        self.tallies.push(Tally { best_count: std::array::from_fn(|_| count.clone()), count });
+        Ok((id, !terminal))
+    }
+
+    /// A new state's exploration.
+    fn visit(&self, id: u32, pos: u32) -> Visit {
+        Visit { id, roots: self.table.starting_at(pos as usize), waiting: None, pending: self.pending.len() }
+    }
+
+    /// Whether appending `root` makes some window of ≤ M roots ending at it have a cause.
+    fn mid_level(&self, window: &[NodeId], root: NodeId) -> bool {
+        let m = self.cx.causes.max_len;
+        for len in 1..=m.min(window.len() + 1) {
+            let start = window.len() + 1 - len;
+            // Most windows match no child-name sequence at all: the trie says so without
+            // allocating a key.
+            let names = window[start..].iter().chain([&root]).map(|&n| self.table.node(n).intention.task);
+            let mut at = Some(self.cx.causes.root());
+            for name in names {
+                at = at.and_then(|p| self.cx.causes.step(p, name));
+            }
+            // A window that reaches the last observation may be the start of an unfinished
+            // parent's children (`--prefix`): any entry that starts with its names counts.
+            let to_end = self.table.node(root).end == self.graph.n;
+            let causes = self.cx.causes;
+            if at.is_none_or(|p| if to_end { causes.entries_under(p) } else { causes.entries_at(p) }.is_empty()) {
+                continue;
+            }
+            let mut seq: SmallVec<[NodeId; 8]> = SmallVec::from_slice(&window[start..]);
+            seq.push(root);
+            if self.table.has_cause(&seq) {
+                return true;
+            }
+        }
+        false
+    }
+}
