@@ -332,8 +332,12 @@ impl Reader<'_> {
         let mut ok = true;
         for c in conjuncts(sexp) {
             let items = c.as_list().unwrap_or_default();
+            let is_order = |s: &Sexp| matches!(s.as_symbol(), Some("<" | ">"));
+            // Prefix as the HDDL grammar has it, or infix as some IPC 2020 problems write it
+            // (the learned Logistics and Elevator ones: `(task3 < task2)`).
             let (op, a, b) = match items {
-                [op, a, b] => (op.as_symbol(), a, b),
+                [op, a, b] if is_order(op) || !is_order(a) && !is_order(b) => (op.as_symbol(), a, b),
+                [a, op, b] if is_order(op) => (op.as_symbol(), a, b),
                 _ => (None, c, c),
             };
             let flip = match op {
@@ -343,7 +347,7 @@ impl Reader<'_> {
                     self.unexpected(
                         "an ordering constraint `(< ID ID)`",
                         c,
-                        "order subtasks by their ids: `(< task0 task1)`",
+                        "order subtasks by their ids: `(< task0 task1)` (or `(task0 < task1)`)",
                     );
                     ok = false;
                     continue;
