@@ -369,22 +369,8 @@ impl<'a> Evaluator<'a> {
             if facts.contains(ground.as_slice()) {
                 k(env)?;
             }
-        } else if let Some(indexed) = match args.first() {
-            Some(Resolved::Val(first)) => self.state.facts_with_first(atom.pred, first),
-            _ => None,
-        } {
-            for fact in indexed {
-                let mark = env.mark();
-                let ok = args[1..].iter().zip(fact[1..].iter()).all(|(a, v)| match a {
-                    Resolved::Val(x) => x == v,
-                    Resolved::Var(c) => env.unify_value(*c, v),
-                });
-                let flow = if ok { k(env) } else { ControlFlow::Continue(()) };
-                env.undo(mark);
-                flow?;
-            }
         } else {
-            for fact in facts {
+            let each = |env: &mut Env, fact: &[Value], k: &mut dyn FnMut(&mut Env) -> Flow| {
                 let mark = env.mark();
                 let ok = args.iter().zip(fact.iter()).all(|(a, v)| match a {
                     Resolved::Val(x) => x == v,
@@ -392,7 +378,11 @@ impl<'a> Evaluator<'a> {
                 });
                 let flow = if ok { k(env) } else { ControlFlow::Continue(()) };
                 env.undo(mark);
-                flow?;
+                flow
+            };
+            match most_selective(facts, &args) {
+                Some(slots) => facts.in_slots(slots).try_for_each(|f| each(env, f, k))?,
+                None => facts.iter().try_for_each(|f| each(env, f, k))?,
             }
         }
         let axioms = &self.domain.axioms_of[atom.pred.index()];
@@ -526,4 +516,18 @@ fn mentions_open_in(env: &Env, cond: &Cond, base: usize, open: (usize, &[Term]))
         Cond::Test(call) => call.args.iter().any(is_open),
         Cond::Bound(_) => false,
     }
+}
+
+/// Of the bound arguments of a literal, the one whose value the fewest facts share: those
+/// facts, by slot (`None` when the facts are not indexed, or no argument is bound).
+fn most_selective<'f>(facts: &'f crate::logic::Facts, args: &[Resolved]) -> Option<&'f [u32]> {
+    // A few facts are scanned faster than looked up.
+    if facts.len() <= 8 {
+        return None;
+    }
+    let bound = args.iter().enumerate().filter_map(|(i, a)| match a {
+        Resolved::Val(v) => facts.listed(i, v),
+        Resolved::Var(_) => None,
+    });
+    bound.min_by_key(|slots| slots.len())
 }

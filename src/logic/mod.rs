@@ -2,12 +2,14 @@
 
 mod env;
 mod eval;
+mod facts;
 pub mod instance;
 mod operator;
 mod state;
 
 pub use env::{Env, Mark};
 pub use eval::{Evaluator, Flow, MAX_AXIOM_DEPTH, SatisfierOrder, Stop, mentions_unbound};
+pub use facts::Facts;
 pub use operator::{Effects, Undo, effects, effects_in, failing_conjunct, failing_literal};
 pub use state::State;
 

@@ -22,7 +22,7 @@ pub type GroundAtoms = Vec<(PredId, Box<[Value]>)>;
 /// What `State::apply` changed, to put it back exactly.
 #[derive(Clone, Debug, Default)]
 pub struct Undo {
-    removed: Vec<(PredId, usize, Box<[Value]>)>,
+    removed: Vec<(PredId, u32, Box<[Value]>)>,
     added: Vec<(PredId, Box<[Value]>)>,
 }
 

@@ -1,23 +1,17 @@
 //! World states: sets of ground facts, grouped by predicate, in a defined order.
 
-use indexmap::{IndexMap, IndexSet};
-use rustc_hash::{FxBuildHasher, FxHashMap};
+use indexmap::IndexMap;
 
+use super::facts::{Args, Facts};
 use crate::ir::{Domain, Fact, PredId, Symbol, Value};
-
-type Args = Box<[Value]>;
-type FactSet = IndexSet<Args, FxBuildHasher>;
 
 /// A state. Facts of one predicate are tried in the order they entered the state: the initial
 /// facts in file order, then added facts at the end. Deleting keeps the order of the rest.
 #[derive(Clone, Debug, Default)]
 pub struct State {
-    by_pred: Vec<FactSet>,
+    by_pred: Vec<Facts>,
     /// Facts whose predicate the domain never mentions: kept so nothing the user gave is lost.
-    other: IndexMap<(Symbol, usize), FactSet>,
-    /// Per predicate, fact positions by first argument, in state order. Built by `freeze` for
-    /// states that no longer change (EXPLAIN's), dropped by any change.
-    by_first: Option<Vec<FxHashMap<Value, Vec<u32>>>>,
+    other: IndexMap<(Symbol, usize), Facts>,
     /// The XOR of the domain facts' hashes: equal sets of facts hash equally whatever their
     /// order, and each change updates it in constant time (the planner's loop check).
     hash: u64,
@@ -45,12 +39,7 @@ impl PartialEq for State {
 impl State {
     /// An empty state for a domain.
     pub fn new(domain: &Domain) -> State {
-        State {
-            by_pred: vec![FactSet::default(); domain.predicates.len()],
-            other: IndexMap::new(),
-            by_first: None,
-            hash: 0,
-        }
+        State { by_pred: vec![Facts::default(); domain.predicates.len()], other: IndexMap::new(), hash: 0 }
     }
 
     /// A state holding these facts, in order.
@@ -62,37 +51,17 @@ impl State {
         state
     }
 
-    /// Indexes facts by their first argument, so that a literal whose first argument is bound
-    /// finds its facts without a scan. Any later change drops the index.
-    pub fn freeze(&mut self) {
-        let index = self
-            .by_pred
-            .iter()
-            .map(|set| {
-                let mut m: FxHashMap<Value, Vec<u32>> = FxHashMap::default();
-                for (i, args) in set.iter().enumerate() {
-                    if let Some(first) = args.first() {
-                        m.entry(first.clone()).or_default().push(i as u32);
-                    }
-                }
-                m
-            })
-            .collect();
-        self.by_first = Some(index);
-    }
-
-    /// The facts of a predicate whose first argument is `first`, in state order, when the
-    /// state is frozen; `None` when it is not (then scan `facts_of`).
-    pub fn facts_with_first(&self, pred: PredId, first: &Value) -> Option<impl Iterator<Item = &Args>> {
-        let index = self.by_first.as_ref()?;
-        let set = &self.by_pred[pred.index()];
-        let positions = index[pred.index()].get(first).map_or(&[][..], Vec::as_slice);
-        Some(positions.iter().filter_map(move |&i| set.get_index(i as usize)))
+    /// Indexes every predicate's facts by each argument, so that a literal with a bound
+    /// argument finds its facts without a scan; changes keep the index. For states that are
+    /// queried often (the planner's, EXPLAIN's); a state stepped through once needs none.
+    pub fn index_arguments(&mut self, domain: &Domain) {
+        for (facts, p) in self.by_pred.iter_mut().zip(&domain.predicates) {
+            facts.index(p.arity);
+        }
     }
 
     /// Adds a fact by name; true if it was not there.
     pub fn insert_fact(&mut self, domain: &Domain, pred: Symbol, args: Args) -> bool {
-        self.by_first = None;
         match domain.predicate(pred, args.len()) {
             Some(p) => self.insert(p, args),
             None => self.other.entry((pred, args.len())).or_default().insert(args),
@@ -100,7 +69,7 @@ impl State {
     }
 
     /// The facts of a predicate, in order.
-    pub fn facts_of(&self, pred: PredId) -> &FactSet {
+    pub fn facts_of(&self, pred: PredId) -> &Facts {
         &self.by_pred[pred.index()]
     }
 
@@ -116,7 +85,6 @@ impl State {
 
     /// Adds a fact; true if it was not there.
     pub fn insert(&mut self, pred: PredId, args: Args) -> bool {
-        self.by_first = None;
         let h = fact_hash(pred, &args);
         let added = self.by_pred[pred.index()].insert(args);
         if added {
@@ -126,9 +94,8 @@ impl State {
     }
 
     /// Removes a fact; its former position, if it was there (for undoing).
-    pub fn remove(&mut self, pred: PredId, args: &[Value]) -> Option<usize> {
-        self.by_first = None;
-        let at = self.by_pred[pred.index()].shift_remove_full(args).map(|(i, _)| i);
+    pub fn remove(&mut self, pred: PredId, args: &[Value]) -> Option<u32> {
+        let at = self.by_pred[pred.index()].remove(args);
         if at.is_some() {
             self.hash ^= fact_hash(pred, args);
         }
@@ -136,21 +103,16 @@ impl State {
     }
 
     /// Puts a removed fact back at its former position.
-    pub fn restore(&mut self, pred: PredId, index: usize, args: Args) {
-        self.by_first = None;
+    pub fn restore(&mut self, pred: PredId, at: u32, args: Args) {
         let h = fact_hash(pred, &args);
-        let set = &mut self.by_pred[pred.index()];
-        let (at, added) = set.insert_full(args);
-        if added {
+        if self.by_pred[pred.index()].restore(at, args) {
             self.hash ^= h;
         }
-        set.move_index(at, index.min(set.len() - 1));
     }
 
     /// Removes the fact added last (for undoing an add).
     pub fn remove_added(&mut self, pred: PredId, args: &[Value]) {
-        self.by_first = None;
-        if self.by_pred[pred.index()].shift_remove(args) {
+        if self.by_pred[pred.index()].remove_added(args) {
             self.hash ^= fact_hash(pred, args);
         }
     }

@@ -1,7 +1,11 @@
 //! The reductions of a compound task in a state: for each method, in declaration order, its
 //! first branch whose precondition holds (SHOP's if-then-else), once per satisfier.
 
+use std::hash::BuildHasher;
 use std::ops::ControlFlow;
+
+use hashbrown::HashTable;
+use rustc_hash::FxBuildHasher;
 
 use crate::ir::{Domain, GroundTask, MethodId, Network, TaskTemplate};
 use crate::logic::{Env, EvalError, Evaluator, Stop};
@@ -54,7 +58,7 @@ fn of_method<'d>(
             Err(e) => result = Err(e),
         }
     }
-    let first_of_method = out.len();
+    let mut seen = Seen { first: out.len(), by_hash: HashTable::new() };
     if head_ok && result.is_ok() {
         for (b, branch) in method.branches.iter().enumerate() {
             let mut any = false;
@@ -62,7 +66,8 @@ fn of_method<'d>(
                 any = true;
                 match ground_all(eval, env, base, branch.subtasks.tasks()) {
                     Ok(children) => {
-                        if !out[first_of_method..].iter().any(|r| r.children == children) {
+                        if !seen.has(out, children.as_slice()) {
+                            seen.add(out, &children);
                             out.push(Reduction { method: m, branch: b, children, network: &branch.subtasks });
                         }
                         ControlFlow::Continue(())
@@ -82,6 +87,39 @@ fn of_method<'d>(
     env.undo(mark);
     env.pop_frame(base);
     result
+}
+
+/// The reductions of one method found so far. A task with many satisfiers (free parameters
+/// over many objects) has many reductions, each compared with the earlier ones: past a few,
+/// they are found by the hash of their subtasks.
+struct Seen {
+    first: usize,
+    by_hash: HashTable<usize>,
+}
+
+impl Seen {
+    const SCAN: usize = 8;
+
+    fn has(&self, out: &[Reduction<'_>], children: &[GroundTask]) -> bool {
+        let found = &out[self.first..];
+        if found.len() <= Self::SCAN {
+            return found.iter().any(|r| r.children == children);
+        }
+        self.by_hash.find(FxBuildHasher.hash_one(children), |&i| out[i].children == children).is_some()
+    }
+
+    /// Notes that `children` are about to be pushed onto `out`.
+    fn add(&mut self, out: &[Reduction<'_>], children: &[GroundTask]) {
+        let hash = |i: &usize| FxBuildHasher.hash_one(out[*i].children.as_slice());
+        if out.len() - self.first == Self::SCAN {
+            for i in self.first..out.len() {
+                self.by_hash.insert_unique(hash(&i), i, hash);
+            }
+        }
+        if out.len() - self.first >= Self::SCAN {
+            self.by_hash.insert_unique(FxBuildHasher.hash_one(children), out.len(), hash);
+        }
+    }
 }
 
 /// The tasks with the current bindings.

@@ -83,13 +83,15 @@ impl<'d> Search<'d> {
     /// A search from `state` for the ground `roots` of `network`, reaching `goal` if given.
     pub fn new(
         domain: &'d Domain,
-        state: State,
+        mut state: State,
         roots: Vec<GroundTask>,
         network: &'d Network,
         goal: Option<&'d Clause>,
         options: &'d Options,
         deadline: Deadline,
     ) -> Self {
+        // Every precondition and axiom of the search is evaluated in this state.
+        state.index_arguments(domain);
         let root = GroundTask { task: TaskId(u32::MAX), args: Box::new([]) };
         let ordering = match options.ordering.unwrap_or_else(|| Ordering::of(domain)) {
             // The caller runs the two searches; this one is the contiguous.

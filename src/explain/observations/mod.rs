@@ -254,7 +254,7 @@ pub fn replay(domain: &Domain, init: &[Fact], actions: Vec<Action>) -> Result<Ob
         tasks.push(task);
     }
     states.push(state);
-    states.iter_mut().for_each(State::freeze);
+    states.iter_mut().for_each(|s| s.index_arguments(domain));
     Ok(Observations { actions: tasks, states })
 }
 
@@ -277,6 +277,6 @@ pub fn with_states(domain: &Domain, steps: Vec<Step>) -> Result<Observations, Ve
         _ => State::new(domain),
     };
     states.push(last);
-    states.iter_mut().for_each(State::freeze);
+    states.iter_mut().for_each(|s| s.index_arguments(domain));
     Ok(Observations { actions: resolved.into_iter().map(|(t, _)| t).collect(), states })
 }
