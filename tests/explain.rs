@@ -150,6 +150,35 @@ fn inapplicable_actions_name_the_step_and_the_failed_precondition() {
     assert!(text.contains("action 1") && text.contains("(ontable ?b)"), "{text}");
 }
 
+/// JSON readers find an action's place in the text only when the action is wrong; in each
+/// form the label still covers that action.
+#[test]
+fn wrong_actions_are_located_in_every_json_form() {
+    let d = common::domain("domains/blocks.htn");
+    let state = r#"[["ontable", "a"], ["clear", "a"], ["handempty"]]"#;
+    let cases = [
+        (format!(r#"{{"init": {state}, "actions": [["!pickup", "a"], ["!pickup", "a"]]}}"#), r#"["!pickup", "a"]"#, 1),
+        (format!(r#"{{"init": {state}, "actions": [["!pikup", "a"]]}}"#), r#"["!pikup", "a"]"#, 0),
+        (
+            format!(r#"{{"steps": [{{"state": {state}, "action": ["!pickup", "a", "b"]}}]}}"#),
+            r#"["!pickup", "a", "b"]"#,
+            0,
+        ),
+        (
+            r#"{"steps": [{"state": {"objects": {"a": "Block"}, "gripping": ["nothing", "nothing"]}, "task": "fly", "args": ["a"]}]}"#.to_string(),
+            r#"{"state": {"objects": {"a": "Block"}, "gripping": ["nothing", "nothing"]}, "task": "fly", "args": ["a"]}"#,
+            0,
+        ),
+    ];
+    for (text, action, nth) in &cases {
+        let source = htnc::Source::new("bad.json", text.as_str());
+        let errs = htnc::explain::observations::read(&source, &d.domain).expect_err("a wrong action");
+        let label = miette::Diagnostic::labels(&errs[0]).and_then(|mut l| l.next()).expect("a label");
+        let start = text.match_indices(action).nth(*nth).expect("the action in the text").0;
+        assert_eq!((label.offset(), label.len()), (start, action.len()), "{text}: {}", errs[0]);
+    }
+}
+
 #[test]
 fn every_parsimony_criterion_on_gmr() {
     // Covers: <t> (9 nodes, every chain 2 deep), <g m z> (8 nodes, shortest chain 0) and

@@ -108,9 +108,8 @@ pub(crate) fn read(
         };
         let name = name(step, &mut shapes, &at);
         let args = args(step, &mut shapes, &at);
-        let span = shapes.span(&at);
         given.push(
-            state.zip(name.zip(args)).map(|(state, (name, args))| (state, (task_symbol(&name, true), args, span))),
+            state.zip(name.zip(args)).map(|(state, (name, args))| (state, (task_symbol(&name, true), args, None))),
         );
     }
     match given.into_iter().collect::<Option<Vec<Step>>>() {
@@ -118,7 +117,8 @@ pub(crate) fn read(
             let steps = steps
                 .into_iter()
                 .map(|(facts, action)| (super::observations::with_background(background, facts), action));
-            with_states(domain, steps.collect())
+            let step_at = |i: usize| locator.span(&JsonPath::root().key("steps").index(i));
+            with_states(domain, steps.collect()).map_err(|e| super::observations::locate_actions(e, &step_at))
         }
         _ => Err(shapes.errors),
     }

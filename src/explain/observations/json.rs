@@ -36,11 +36,6 @@ impl<'a, 'l> Shapes<'a, 'l> {
         None
     }
 
-    /// Where a value is.
-    pub fn span(&self, at: &JsonPath) -> Option<crate::source::Span> {
-        self.locator.span(at)
-    }
-
     /// `[NAME, ARG…]` as a name and values (arrays become lists).
     pub fn task(&mut self, json: &serde_json::Value, at: &JsonPath) -> Option<(Symbol, Box<[Value]>)> {
         self.task_with(json, at, Value::from_json)
@@ -96,20 +91,27 @@ pub(super) fn read(
     let root = JsonPath::root();
     let read = parts(json, &mut shapes, &root);
     let mut errors = shapes.errors;
+    let steps = json.get("actions").is_none();
+    let action_at = |i: usize| match steps {
+        true => root.key("steps").index(i).key("action"),
+        false => root.key("actions").index(i),
+    };
+    let locate = |errors: Vec<ObservationError>| super::locate_actions(errors, &|i| locator.span(&action_at(i)));
     match read {
         Some(Parts { init: Some(init), actions, states: None }) if errors.is_empty() => {
             replay(domain, &super::with_background(background, init), actions.into_iter().flatten().collect())
+                .map_err(locate)
         }
         Some(Parts { actions, states: Some(states), .. }) if errors.is_empty() => {
             let states = states.into_iter().flatten().map(|s| super::with_background(background, s));
-            with_states(domain, states.zip(actions.into_iter().flatten()).collect())
+            with_states(domain, states.zip(actions.into_iter().flatten()).collect()).map_err(locate)
         }
         parts => {
             // The actions that could be read are still checked against the domain.
             let read: Vec<Option<Action>> = parts.map(|p| p.actions).unwrap_or_default();
             let read = read.iter().enumerate().filter_map(|(i, a)| a.as_ref().map(|a| (i, a)));
             if let Err(unknown) = super::resolve_all(domain, read) {
-                errors.extend(unknown);
+                errors.extend(locate(unknown));
             }
             errors.sort_by_key(|e| miette::Diagnostic::labels(e).and_then(|mut l| l.next()).map(|l| l.offset()));
             Err(errors)
@@ -148,7 +150,7 @@ fn parts(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, root: &JsonPath)
                 .enumerate()
                 .map(|(i, a)| {
                     let at = at.index(i);
-                    shapes.task(a, &at).map(|(n, args)| (n, args, shapes.span(&at)))
+                    shapes.task(a, &at).map(|(n, args)| (n, args, None))
                 })
                 .collect();
             Some(Parts { init, actions, states: None })
@@ -181,7 +183,7 @@ fn step(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) ->
     let action = match obj.get("action") {
         Some(a) => {
             let path = at.key("action");
-            shapes.task(a, &path).map(|(n, args)| (n, args, shapes.span(&path)))
+            shapes.task(a, &path).map(|(n, args)| (n, args, None))
         }
         None => shapes.expect(at, "an `action`"),
     };

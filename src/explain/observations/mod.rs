@@ -168,8 +168,30 @@ pub(crate) fn offset_of(text: &str, line: usize, column: usize) -> usize {
     start + rest.char_indices().nth(column.saturating_sub(1)).map_or(rest.len(), |(i, _)| i)
 }
 
-/// An observed action: its name, arguments, and where it was written.
+/// An observed action: its name, arguments, and where it was written (JSON readers leave that
+/// to [`locate_actions`]: finding spans parses the text a second time, which only a wrong
+/// action needs).
 pub type Action = (Symbol, Box<[Value]>, Option<Span>);
+
+/// Gives each error about an observed action without a span the span `span_of` its position.
+pub(crate) fn locate_actions(
+    mut errors: Vec<ObservationError>,
+    span_of: &dyn Fn(usize) -> Option<Span>,
+) -> Vec<ObservationError> {
+    for e in &mut errors {
+        match e {
+            ObservationError::UnknownAction { step, span, .. }
+            | ObservationError::Arity { step, span, .. }
+            | ObservationError::NotApplicable { step, span, .. }
+                if span.is_none() =>
+            {
+                *span = span_of(*step)
+            }
+            _ => {}
+        }
+    }
+    errors
+}
 
 /// A given state and the action observed in it.
 pub type Step = (Vec<Fact>, Action);
