@@ -150,6 +150,16 @@ fn inapplicable_actions_name_the_step_and_the_failed_precondition() {
     assert!(text.contains("action 1") && text.contains("(ontable ?b)"), "{text}");
 }
 
+/// Callers explain the same observations on several threads (the Python bindings run work
+/// off the interpreter's thread): what they share must stay `Sync`.
+#[test]
+fn domains_and_observations_can_be_shared_across_threads() {
+    fn shared<T: Send + Sync>() {}
+    shared::<htnc::CompiledDomain>();
+    shared::<htnc::explain::Observations>();
+    shared::<htnc::logic::State>();
+}
+
 /// JSON readers find an action's place in the text only when the action is wrong; in each
 /// form the label still covers that action.
 #[test]

@@ -6,8 +6,8 @@
 //! Undoing an addition frees the last slot. The planner applies and undoes effects in LIFO
 //! order, so slots and index stay as small as the facts on the current path.
 
-use std::cell::OnceCell;
 use std::hash::BuildHasher;
+use std::sync::OnceLock;
 
 use hashbrown::HashTable;
 use rustc_hash::{FxBuildHasher, FxHashMap};
@@ -30,8 +30,8 @@ pub struct Facts {
     live: usize,
     /// Per argument position, the slots that held each value, ascending (a slot emptied since
     /// stays listed and is skipped); each position's built when first asked for, so a search
-    /// pays only for the positions its literals bind.
-    by_arg: Option<Box<[OnceCell<ByValue>]>>,
+    /// pays only for the positions its literals bind (`OnceLock`, so that states stay `Sync`).
+    by_arg: Option<Box<[OnceLock<ByValue>]>>,
 }
 
 fn hash(args: &[Value]) -> u64 {
@@ -139,7 +139,7 @@ impl Facts {
                 self.insert(args);
             }
         }
-        self.by_arg = Some((0..arity).map(|_| OnceCell::new()).collect());
+        self.by_arg = Some((0..arity).map(|_| OnceLock::new()).collect());
     }
 
     /// The slots listed for argument `at` equal to `value` (emptied ones included), when the
