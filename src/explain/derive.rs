@@ -296,10 +296,10 @@ fn elided_order(
     base: usize,
     place: &Place<'_>,
 ) -> (SmallVec<[usize; 2]>, SmallVec<[usize; 2]>) {
-    let in_head = |v: &crate::ir::VarId| method.head.iter().any(|h| matches!(h, Term::Var(x) if x == v));
     if e.elided.is_empty() {
         return Default::default();
     }
+    let in_head = |v: &crate::ir::VarId| method.head.iter().any(|h| matches!(h, Term::Var(x) if x == v));
     let known = |t: &Term| eval.try_value(env, t, base).is_ok_and(|v| v.is_some());
     (0..e.elided.len()).filter(|&i| place.observed(e.elided[i].0)).partition(|&i| {
         let args = &e.elided[i].1.args;

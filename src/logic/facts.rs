@@ -50,7 +50,28 @@ impl Facts {
     }
 
     fn find(&self, args: &[Value]) -> Option<u32> {
-        self.lookup.find(hash(args), |&s| self.slots[s as usize].as_deref() == Some(args)).copied()
+        self.find_hashed(hash(args), args)
+    }
+
+    fn find_hashed(&self, h: u64, args: &[Value]) -> Option<u32> {
+        self.lookup.find(h, |&s| self.slots[s as usize].as_deref() == Some(args)).copied()
+    }
+
+    /// Puts a fact that does not hold into `slot` (an empty one, or the next).
+    fn occupy(&mut self, slot: u32, h: u64, args: Args) {
+        match self.slots.get_mut(slot as usize) {
+            Some(empty) => *empty = Some(args),
+            None => self.slots.push(Some(args)),
+        }
+        let slots = &self.slots;
+        self.lookup.insert_unique(h, slot, |&s| slots[s as usize].as_deref().map_or(0, hash));
+        self.live += 1;
+    }
+
+    /// The built positions' indexes, each with this fact's value at that position.
+    fn built<'a>(&'a mut self, args: &'a [Value]) -> impl Iterator<Item = (&'a mut ByValue, &'a Value)> {
+        let index = self.by_arg.iter_mut().flat_map(|i| i.iter_mut());
+        index.zip(args).filter_map(|(i, v)| Some((i.get_mut()?, v)))
     }
 
     /// Whether this fact holds.
@@ -66,19 +87,14 @@ impl Facts {
     /// Adds a fact after the others; false if it holds already.
     pub fn insert(&mut self, args: Args) -> bool {
         let h = hash(&args);
-        if self.lookup.find(h, |&s| self.slots[s as usize].as_deref() == Some(&args[..])).is_some() {
+        if self.find_hashed(h, &args).is_some() {
             return false;
         }
         let slot = self.slots.len() as u32;
-        if let Some(index) = &mut self.by_arg {
-            for (by_value, v) in index.iter_mut().zip(args.iter()).filter_map(|(i, v)| Some((i.get_mut()?, v))) {
-                by_value.entry(v.clone()).or_default().push(slot);
-            }
+        for (by_value, v) in self.built(&args) {
+            by_value.entry(v.clone()).or_default().push(slot);
         }
-        self.slots.push(Some(args));
-        let slots = &self.slots;
-        self.lookup.insert_unique(h, slot, |&s| slots[s as usize].as_deref().map_or(0, hash));
-        self.live += 1;
+        self.occupy(slot, h, args);
         true
     }
 
@@ -100,11 +116,7 @@ impl Facts {
         if !free || self.contains(&args) {
             return self.insert(args);
         }
-        let h = hash(&args);
-        self.slots[slot as usize] = Some(args);
-        let slots = &self.slots;
-        self.lookup.insert_unique(h, slot, |&s| slots[s as usize].as_deref().map_or(0, hash));
-        self.live += 1;
+        self.occupy(slot, hash(&args), args);
         true
     }
 
@@ -113,13 +125,11 @@ impl Facts {
         let Some(slot) = self.remove(args) else { return false };
         if slot as usize + 1 == self.slots.len() {
             self.slots.pop();
-            if let Some(index) = &mut self.by_arg {
-                for (by_value, v) in index.iter_mut().zip(args.iter()).filter_map(|(i, v)| Some((i.get_mut()?, v))) {
-                    if let Some(listed) = by_value.get_mut(v)
-                        && listed.last() == Some(&slot)
-                    {
-                        listed.pop();
-                    }
+            for (by_value, v) in self.built(args) {
+                if let Some(listed) = by_value.get_mut(v)
+                    && listed.last() == Some(&slot)
+                {
+                    listed.pop();
                 }
             }
         }

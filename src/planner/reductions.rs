@@ -66,8 +66,7 @@ fn of_method<'d>(
                 any = true;
                 match ground_all(eval, env, base, branch.subtasks.tasks()) {
                     Ok(children) => {
-                        if !seen.has(out, children.as_slice()) {
-                            seen.add(out, &children);
+                        if seen.insert(out, &children) {
                             out.push(Reduction { method: m, branch: b, children, network: &branch.subtasks });
                         }
                         ControlFlow::Continue(())
@@ -100,25 +99,25 @@ struct Seen {
 impl Seen {
     const SCAN: usize = 8;
 
-    fn has(&self, out: &[Reduction<'_>], children: &[GroundTask]) -> bool {
+    /// Whether `children` are new among the method's reductions in `out` (the caller then
+    /// pushes them); past the first few, the hash table notes them.
+    fn insert(&mut self, out: &[Reduction<'_>], children: &[GroundTask]) -> bool {
         let found = &out[self.first..];
-        if found.len() <= Self::SCAN {
-            return found.iter().any(|r| r.children == children);
+        if found.len() < Self::SCAN {
+            return !found.iter().any(|r| r.children == children);
         }
-        self.by_hash.find(FxBuildHasher.hash_one(children), |&i| out[i].children == children).is_some()
-    }
-
-    /// Notes that `children` are about to be pushed onto `out`.
-    fn add(&mut self, out: &[Reduction<'_>], children: &[GroundTask]) {
         let hash = |i: &usize| FxBuildHasher.hash_one(out[*i].children.as_slice());
-        if out.len() - self.first == Self::SCAN {
+        if found.len() == Self::SCAN {
             for i in self.first..out.len() {
                 self.by_hash.insert_unique(hash(&i), i, hash);
             }
         }
-        if out.len() - self.first >= Self::SCAN {
-            self.by_hash.insert_unique(FxBuildHasher.hash_one(children), out.len(), hash);
+        let h = FxBuildHasher.hash_one(children);
+        if self.by_hash.find(h, |&i| out[i].children == children).is_some() {
+            return false;
         }
+        self.by_hash.insert_unique(h, out.len(), hash);
+        true
     }
 }
 

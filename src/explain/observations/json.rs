@@ -91,7 +91,7 @@ pub(super) fn read(
     let root = JsonPath::root();
     let read = parts(json, &mut shapes, &root);
     let mut errors = shapes.errors;
-    let steps = json.get("actions").is_none();
+    let steps = matches!(read, Some(Parts { states: Some(_), .. }));
     let action_at = |i: usize| match steps {
         true => root.key("steps").index(i).key("action"),
         false => root.key("actions").index(i),
