@@ -7,6 +7,9 @@
 //! unterminated-comment rule, so the scan finds it first and the parser only sees the text
 //! before it. Strings, line comments and symbols are skipped as the grammar reads them, so
 //! parentheses inside them do not count.
+//!
+//! The lexical rules the reader and the token list share live here too: where an atom ends,
+//! where a string or block comment ends, and which atoms are numbers.
 
 use crate::source::Span;
 
@@ -31,6 +34,37 @@ fn is_space(c: char) -> bool {
 
 pub(super) fn is_delimiter(b: u8) -> bool {
     matches!(b, b' ' | b'\t' | b'\r' | b'\n' | b'(' | b')' | b'"' | b';')
+}
+
+/// Whether a whole atom is a number, `[+-]?DIGITS(.DIGITS)?([eE][+-]?DIGITS)?`, and if so
+/// whether it has a fraction or an exponent (a float).
+pub(super) fn number_shape(word: &str) -> Option<bool> {
+    let digits = |s: &str| s.len() - s.trim_start_matches(|c: char| c.is_ascii_digit()).len();
+    let rest = word.strip_prefix(['+', '-']).unwrap_or(word);
+    let whole = digits(rest);
+    if whole == 0 {
+        return None;
+    }
+    let mut rest = &rest[whole..];
+    let mut float = false;
+    if let Some(fraction) = rest.strip_prefix('.') {
+        let n = digits(fraction);
+        if n == 0 {
+            return None;
+        }
+        rest = &fraction[n..];
+        float = true;
+    }
+    if let Some(exponent) = rest.strip_prefix(['e', 'E']) {
+        let exponent = exponent.strip_prefix(['+', '-']).unwrap_or(exponent);
+        let n = digits(exponent);
+        if n == 0 {
+            return None;
+        }
+        rest = &exponent[n..];
+        float = true;
+    }
+    rest.is_empty().then_some(float)
 }
 
 /// Scans the whole text once.

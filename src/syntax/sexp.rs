@@ -4,7 +4,7 @@ use pest::Parser as _;
 use pest_derive::Parser;
 
 use super::error::SyntaxError;
-use super::scan::{MAX_NESTING, Scan, scan};
+use super::scan::{MAX_NESTING, Scan, number_shape, scan};
 use crate::source::{Span, canonical};
 
 #[derive(Parser)]
@@ -126,37 +126,10 @@ fn convert(pair: pest::iterators::Pair<'_, Rule>, errors: &mut Vec<SyntaxError>)
             }
             SexpKind::List(items)
         }
-        Rule::symbol => SexpKind::Symbol(canonical(pair.as_str())),
-        Rule::variable => {
-            let name = &pair.as_str()[1..];
-            if name.is_empty() {
-                errors.push(SyntaxError::EmptyVariable { span });
-                return None;
-            }
-            SexpKind::Variable(canonical(name))
-        }
+        Rule::atom => atom(pair.as_str(), span, errors)?,
         Rule::string => {
             let raw = pair.into_inner().next().map_or("", |p| p.as_str());
             SexpKind::String(canonical(&unescape(raw)))
-        }
-        Rule::number => {
-            let text = pair.as_str();
-            let looks_float = text.contains(['.', 'e', 'E']);
-            match (looks_float, text.parse::<i64>()) {
-                (false, Ok(i)) => SexpKind::Int(i),
-                // An integer that does not fit is refused, not silently rounded to a float.
-                (false, Err(_)) => {
-                    errors.push(SyntaxError::BadNumber { span });
-                    return None;
-                }
-                _ => match text.parse::<f64>() {
-                    Ok(f) if f.is_finite() => SexpKind::Float(f),
-                    _ => {
-                        errors.push(SyntaxError::BadNumber { span });
-                        return None;
-                    }
-                },
-            }
         }
         Rule::stray_close => {
             errors.push(SyntaxError::StrayClose { span });
@@ -179,6 +152,34 @@ fn convert(pair: pest::iterators::Pair<'_, Rule>, errors: &mut Vec<SyntaxError>)
     Some(Sexp { kind, span })
 }
 
+/// What an atom of the grammar is: a number if all of it is one, a variable if it starts with
+/// `?`, else a symbol.
+fn atom(text: &str, span: Span, errors: &mut Vec<SyntaxError>) -> Option<SexpKind> {
+    if let Some(name) = text.strip_prefix('?') {
+        if name.is_empty() {
+            errors.push(SyntaxError::EmptyVariable { span });
+            return None;
+        }
+        return Some(SexpKind::Variable(canonical(name)));
+    }
+    let Some(looks_float) = number_shape(text) else { return Some(SexpKind::Symbol(canonical(text))) };
+    match (looks_float, text.parse::<i64>()) {
+        (false, Ok(i)) => Some(SexpKind::Int(i)),
+        // An integer that does not fit is refused, not silently rounded to a float.
+        (false, Err(_)) => {
+            errors.push(SyntaxError::BadNumber { span });
+            None
+        }
+        _ => match text.parse::<f64>() {
+            Ok(f) if f.is_finite() => Some(SexpKind::Float(f)),
+            _ => {
+                errors.push(SyntaxError::BadNumber { span });
+                None
+            }
+        },
+    }
+}
+
 fn unescape(raw: &str) -> String {
     let mut out = String::with_capacity(raw.len());
     let mut chars = raw.chars();
@@ -195,4 +196,63 @@ fn unescape(raw: &str) -> String {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kinds(text: &str) -> (Vec<SexpKind>, usize) {
+        let mut errors = Vec::new();
+        let sexps = parse_sexps(text, &mut errors);
+        (sexps.into_iter().map(|s| s.kind).collect(), errors.len())
+    }
+
+    #[test]
+    fn atoms_are_numbers_only_when_all_of_them_is_one() {
+        let sym = |s: &str| SexpKind::Symbol(s.to_string());
+        let (got, errors) = kinds("1 -2 +3 1.5 -2.5e3 1E+2 1.e5 1.5e 1e 1.2.3 12abc + - . e5 Foo");
+        assert_eq!(errors, 0);
+        assert_eq!(
+            got,
+            [
+                SexpKind::Int(1),
+                SexpKind::Int(-2),
+                SexpKind::Int(3),
+                SexpKind::Float(1.5),
+                SexpKind::Float(-2500.0),
+                SexpKind::Float(100.0),
+                sym("1.e5"),
+                sym("1.5e"),
+                sym("1e"),
+                sym("1.2.3"),
+                sym("12abc"),
+                sym("+"),
+                sym("-"),
+                sym("."),
+                sym("e5"),
+                sym("foo"),
+            ]
+        );
+    }
+
+    #[test]
+    fn variables_start_with_a_question_mark_and_need_a_name() {
+        let (got, errors) = kinds("?x ?Long-Name ?1 ? (a?b)");
+        assert_eq!(errors, 1, "the nameless `?` is an error");
+        assert_eq!(
+            got,
+            [
+                SexpKind::Variable("x".to_string()),
+                SexpKind::Variable("long-name".to_string()),
+                SexpKind::Variable("1".to_string()),
+                SexpKind::List(vec![Sexp { kind: SexpKind::Symbol("a?b".to_string()), span: Span::new(20, 23) }]),
+            ]
+        );
+    }
+
+    #[test]
+    fn numbers_that_do_not_fit_are_refused() {
+        assert_eq!(kinds("99999999999999999999 1e999 7"), (vec![SexpKind::Int(7)], 2));
+    }
 }

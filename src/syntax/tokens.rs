@@ -3,7 +3,7 @@
 //! the exact text of every token, and it never fails: an unterminated string or block comment
 //! runs to the end of the text.
 
-use super::scan::{comment_end, is_delimiter, string_end};
+use super::scan::{comment_end, is_delimiter, number_shape, string_end};
 use crate::source::Span;
 
 /// What a token is.
@@ -75,34 +75,15 @@ pub fn tokens(text: &str) -> Vec<Token> {
     out
 }
 
-/// A variable, a number (the grammar's `number` rule) or a symbol.
+/// A variable, a number or a symbol, as the reader tells the grammar's atoms apart.
 fn word_kind(word: &str) -> TokenKind {
     if word.starts_with('?') {
-        return TokenKind::Variable;
+        TokenKind::Variable
+    } else if number_shape(word).is_some() {
+        TokenKind::Number
+    } else {
+        TokenKind::Symbol
     }
-    let digits = |s: &str| s.len() - s.trim_start_matches(|c: char| c.is_ascii_digit()).len();
-    let rest = word.strip_prefix(['+', '-']).unwrap_or(word);
-    let whole = digits(rest);
-    if whole == 0 {
-        return TokenKind::Symbol;
-    }
-    let mut rest = &rest[whole..];
-    if let Some(fraction) = rest.strip_prefix('.') {
-        let n = digits(fraction);
-        if n == 0 {
-            return TokenKind::Symbol;
-        }
-        rest = &fraction[n..];
-    }
-    if let Some(exponent) = rest.strip_prefix(['e', 'E']) {
-        let exponent = exponent.strip_prefix(['+', '-']).unwrap_or(exponent);
-        let n = digits(exponent);
-        if n == 0 {
-            return TokenKind::Symbol;
-        }
-        rest = &exponent[n..];
-    }
-    if rest.is_empty() { TokenKind::Number } else { TokenKind::Symbol }
 }
 
 #[cfg(test)]
