@@ -38,6 +38,11 @@ fn hash(args: &[Value]) -> u64 {
     FxBuildHasher.hash_one(args)
 }
 
+/// Whether a slot of the lookup holds exactly this fact.
+fn holding<'a>(slots: &'a [Option<Args>], args: &'a [Value]) -> impl Fn(&u32) -> bool + 'a {
+    move |&s| slots[s as usize].as_deref() == Some(args)
+}
+
 impl Facts {
     /// How many facts hold.
     pub fn len(&self) -> usize {
@@ -54,7 +59,7 @@ impl Facts {
     }
 
     fn find_hashed(&self, h: u64, args: &[Value]) -> Option<u32> {
-        self.lookup.find(h, |&s| self.slots[s as usize].as_deref() == Some(args)).copied()
+        self.lookup.find(h, holding(&self.slots, args)).copied()
     }
 
     /// Puts a fact that does not hold into `slot` (an empty one, or the next).
@@ -81,7 +86,7 @@ impl Facts {
 
     /// The facts in state order.
     pub fn iter(&self) -> impl Iterator<Item = &Args> {
-        self.slots.iter().flatten()
+        self.into_iter()
     }
 
     /// Adds a fact after the others; false if it holds already.
@@ -101,7 +106,7 @@ impl Facts {
     /// Deletes a fact; the slot it held, if it held (for [`Facts::restore`]).
     pub fn remove(&mut self, args: &[Value]) -> Option<u32> {
         let slots = &self.slots;
-        let entry = self.lookup.find_entry(hash(args), |&s| slots[s as usize].as_deref() == Some(args)).ok()?;
+        let entry = self.lookup.find_entry(hash(args), holding(slots, args)).ok()?;
         let (slot, _) = entry.remove();
         self.slots[slot as usize] = None;
         self.live -= 1;

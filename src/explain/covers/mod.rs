@@ -139,13 +139,17 @@ impl Graph {
 
     /// Number of top-level covers.
     pub fn count(&self) -> Count {
-        if self.states.is_empty() { Count::ZERO } else { self.completions(0, None) }
+        if self.has_covers() { self.completions(0, None) } else { Count::ZERO }
     }
 
     /// The optimum of an objective over top-level covers and how many covers attain it.
     pub fn optimum(&self, o: Objective) -> Option<(i64, Count)> {
-        let s = self.states.first()?;
-        self.reaches_end(0).then(|| (s.best[o.index()], self.completions(0, Some(o))))
+        self.has_covers().then(|| (self.states[0].best[o.index()], self.completions(0, Some(o))))
+    }
+
+    /// Whether there is any top-level cover: a start state with a path to the end.
+    fn has_covers(&self) -> bool {
+        !self.states.is_empty() && self.reaches_end(0)
     }
 
     /// How many completions state `s` has (attaining the optimum of `objective`, or any).
@@ -222,7 +226,9 @@ impl Graph {
     /// The heaviest covers (a cover weighs the product of its roots' weights): the weight, how
     /// many covers have it (within a relative 1e-12), and the first `limit` of them.
     pub fn heaviest(&self, weight: &dyn Fn(NodeId) -> f64, limit: usize) -> Option<(f64, Count, Vec<Vec<NodeId>>)> {
-        (!self.states.is_empty() && self.reaches_end(0)).then_some(())?;
+        if !self.has_covers() {
+            return None;
+        }
         let mut order: Vec<u32> = (0..self.states.len() as u32).collect();
         order.sort_by_key(|&s| std::cmp::Reverse(self.states[s as usize].pos));
         let mut best = vec![0.0f64; self.states.len()];
@@ -289,7 +295,7 @@ impl Graph {
 
     /// Covers in order, lazily: all top-level ones, or those optimal for an objective.
     pub fn covers<'g>(&'g self, table: &'g Table, objective: Option<Objective>) -> CoverIter<'g> {
-        let stack = if !self.states.is_empty() && self.reaches_end(0) { vec![(0, 0)] } else { Vec::new() };
+        let stack = if self.has_covers() { vec![(0, 0)] } else { Vec::new() };
         CoverIter { graph: self, table, objective, stack, path: Vec::new() }
     }
 }

@@ -41,6 +41,11 @@ impl<'a, 'l> Shapes<'a, 'l> {
         self.task_with(json, at, Value::from_json)
     }
 
+    /// An observed action `[NAME, ARG…]`, its span left to [`super::locate_actions`].
+    fn action(&mut self, json: &serde_json::Value, at: &JsonPath) -> Option<Action> {
+        self.task(json, at).map(|(name, args)| (name, args, None))
+    }
+
     /// `[NAME, ARG…]` as a name and values, converted by `value`.
     pub fn task_with<E: std::fmt::Display>(
         &mut self,
@@ -145,14 +150,8 @@ fn parts(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, root: &JsonPath)
             };
             let at = root.key("actions");
             let Some(items) = actions.as_array() else { return shapes.expect(&at, "an array of actions") };
-            let actions: Vec<Option<Action>> = items
-                .iter()
-                .enumerate()
-                .map(|(i, a)| {
-                    let at = at.index(i);
-                    shapes.task(a, &at).map(|(n, args)| (n, args, None))
-                })
-                .collect();
+            let actions: Vec<Option<Action>> =
+                items.iter().enumerate().map(|(i, a)| shapes.action(a, &at.index(i))).collect();
             Some(Parts { init, actions, states: None })
         }
         (None, Some(steps)) => {
@@ -181,10 +180,7 @@ fn step(json: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) ->
         None => shapes.expect(at, "a `state`"),
     };
     let action = match obj.get("action") {
-        Some(a) => {
-            let path = at.key("action");
-            shapes.task(a, &path).map(|(n, args)| (n, args, None))
-        }
+        Some(a) => shapes.action(a, &at.key("action")),
         None => shapes.expect(at, "an `action`"),
     };
     (state, action)
