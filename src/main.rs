@@ -2,29 +2,28 @@
 
 mod cli;
 
+use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::process::ExitCode;
 
 use clap::Parser;
 
-/// Planning and explaining recurse once per plan step; a large stack keeps long plans safe.
+/// Rendering a deep plan or covering tree as JSON recurses once per tree level inside
+/// serde_json, out of reach of `htnc::stack::deep`; a large stack keeps long plans safe.
 const STACK: usize = 1 << 30;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
-    let worker = std::thread::Builder::new().stack_size(STACK).spawn(move || args.run());
-    match worker.map(|w| w.join()) {
-        Ok(Ok(Ok(code))) => code,
-        Ok(Ok(Err(e))) => {
+    // A stack segment of our own on the main thread: a thread would cost its creation and join
+    // on every command (about a tenth of a short command's time), a segment one mapping.
+    match catch_unwind(AssertUnwindSafe(|| stacker::grow(STACK, || args.run()))) {
+        Ok(Ok(code)) => code,
+        Ok(Err(e)) => {
             eprintln!("error: {e}");
             ExitCode::from(2)
         }
-        Ok(Err(_)) => {
+        Err(_) => {
             eprintln!("error: internal failure (a bug: please report the command and its input)");
             ExitCode::from(3)
-        }
-        Err(e) => {
-            eprintln!("error: cannot start: {e}");
-            ExitCode::from(2)
         }
     }
 }
