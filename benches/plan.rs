@@ -30,6 +30,19 @@ fn bench(c: &mut Criterion) {
         b.iter(|| plan(d, State::from_facts(d, &p.facts), &p.tasks, &Options::default()).expect("plan"))
     });
 
+    // Rendering a deep plan: every node lists the actions under it (`leaves`), the JSON layout
+    // keeps that quadratic in the depth (it was cubic, in bytes and in time).
+    let countdown = common::load(&["tests/cases/ok/countdown.htn"]);
+    let d = &countdown.domains[0].domain;
+    let p = &countdown.problems[0].problem;
+    let outcome = plan(d, State::from_facts(d, &p.facts), &p.tasks, &Options::default()).expect("plan");
+    c.bench_function("render/plan-json-300-steps", |b| {
+        b.iter(|| {
+            let view = htnc::output::plan::View { domain: d, problem: "p", outcome: &outcome, stats: None };
+            htnc::output::pretty::pretty(&serde_json::to_value(view.json()).expect("plans serialise"))
+        })
+    });
+
     let Some(dir) = common::corpus("monroe", "plan/monroe-100-goals") else { return };
     let monroe = common::load(&["domains/monroe.htn"]);
     let d = &monroe.domains[0].domain;

@@ -74,9 +74,7 @@ proptest! {
 }
 
 /// A domain whose `(count N)` plans N actions by right recursion: a tree as deep as the plan.
-const COUNTDOWN: &str = "(defdomain countdown
-  ((:operator (!tick ?n) () () ((ticked ?n)))
-   (:method (count ?n) done ((<= ?n 0)) () more () ((!tick ?n) (count (- ?n 1))))))";
+const COUNTDOWN: &str = include_str!("cases/ok/countdown.htn");
 
 /// Runs `f` on a thread with a 2 MiB stack, as a library caller's thread might have.
 fn on_small_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
@@ -139,6 +137,19 @@ fn a_five_thousand_action_explanation_fits_a_two_megabyte_stack() {
     });
     // The counts, then the cover's tree: 5,000 actions and 5,001 `count` nodes.
     assert_eq!(counts, (Some(1), 5 + 10_001));
+}
+
+#[test]
+fn a_deep_plan_prints_as_json_in_size_quadratic_in_its_depth() {
+    // Each node lists the actions under it, so the JSON is quadratic at best; with one number
+    // per line at the node's indentation it was cubic (23 MB here, 704 MB for 1,000 steps).
+    let p = "tests/cases/ok/countdown.htn";
+    let run = common::htnc(&["plan", p, p, "--format", "json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stdout.len() < 2_500_000, "{} bytes", run.stdout.len());
+    // The plan's actions, then the tree's actions, each on one line.
+    assert_eq!(run.stdout.lines().filter(|l| l.trim_start().starts_with("[\"!tick\", ")).count(), 600);
+    assert!(run.stdout.contains("\"leaves\": [0, 1, 2, 3, "), "{}", &run.stdout[..2000]);
 }
 
 #[test]

@@ -93,7 +93,7 @@ impl Timings {
         if let Some(map) = v.as_object_mut() {
             map.insert("timings".to_string(), self.json());
         }
-        json(&v)
+        htnc::output::pretty::pretty(&v)
     }
 }
 
@@ -188,11 +188,12 @@ pub fn read_observations(
     }
 }
 
-/// Pretty JSON with a final newline.
+/// Pretty JSON with a final newline (arrays of scalars on one line: `htnc::output::pretty`).
 pub fn json(value: &impl serde::Serialize) -> String {
-    let mut s = serde_json::to_string_pretty(value).unwrap_or_else(|e| format!("{{\"error\": \"{e}\"}}"));
-    s.push('\n');
-    s
+    match serde_json::to_value(value) {
+        Ok(v) => htnc::output::pretty::pretty(&v),
+        Err(e) => htnc::output::pretty::pretty(&serde_json::json!({ "error": e.to_string() })),
+    }
 }
 
 /// Writes command output to stdout. A closed pipe (`htnc … | head`) ends output quietly.

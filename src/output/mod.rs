@@ -6,6 +6,7 @@ pub mod hddl;
 pub mod imitation;
 pub mod ipc;
 pub mod plan;
+pub mod pretty;
 pub mod recognition;
 pub mod tables;
 pub mod trees;

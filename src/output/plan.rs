@@ -3,7 +3,7 @@
 use serde::Serialize;
 use serde_json::Value as Json;
 
-use super::trees::{intention_json, tree_dot, tree_json, tree_text};
+use super::trees::{intention_json, node_json, tree_dot, tree_json, tree_text};
 use crate::ir::print;
 use crate::ir::{Domain, Fact, GroundTask};
 use crate::planner::{Outcome, Reason, Status};
@@ -40,11 +40,12 @@ fn fact_json(f: &Fact) -> Json {
 pub fn plan_tree_json(domain: &Domain, problem: &str, trees: &[Tree]) -> Json {
     match trees {
         [one] => tree_json(domain, one),
-        many => serde_json::json!({
-            "task": [problem],
-            "branch": ":problem",
-            "children": many.iter().map(|t| tree_json(domain, t)).collect::<Vec<_>>(),
-        }),
+        many => node_json(
+            Json::Array(vec![Json::from(problem)]),
+            ":problem",
+            None,
+            many.iter().map(|t| tree_json(domain, t)).collect(),
+        ),
     }
 }
 

@@ -34,13 +34,27 @@ pub fn intention_json(domain: &Domain, i: &Intention) -> Json {
 pub fn tree_json(domain: &Domain, t: &Tree) -> Json {
     crate::stack::deep(|| match t {
         Tree::Action { task, .. } => intention_json(domain, task),
-        Tree::Task { task, branch, children, .. } => serde_json::json!({
-            "task": intention_json(domain, task),
-            "branch": branch,
-            "leaves": t.leaves(),
-            "children": children.iter().map(|c| tree_json(domain, c)).collect::<Vec<_>>(),
-        }),
+        Tree::Task { task, branch, children, .. } => node_json(
+            intention_json(domain, task),
+            branch,
+            Some(t.leaves()),
+            children.iter().map(|c| tree_json(domain, c)).collect(),
+        ),
     })
+}
+
+/// A compound node's object, its members in the documented order. Built member by member:
+/// `serde_json::json!` would copy each child's value (it serialises its arguments), once per
+/// level, which made a deep tree's JSON cubic in its depth.
+pub fn node_json(task: Json, branch: &str, leaves: Option<Vec<u32>>, children: Vec<Json>) -> Json {
+    let mut node = serde_json::Map::new();
+    node.insert("task".to_string(), task);
+    node.insert("branch".to_string(), Json::from(branch));
+    if let Some(leaves) = leaves {
+        node.insert("leaves".to_string(), Json::from(leaves));
+    }
+    node.insert("children".to_string(), Json::Array(children));
+    Json::Object(node)
 }
 
 /// A tree as indented text, one node per line.
