@@ -39,7 +39,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function("render/plan-json-300-steps", |b| {
         b.iter(|| {
             let view = htnc::output::plan::View { domain: d, problem: "p", outcome: &outcome, stats: None };
-            htnc::output::pretty::pretty(&serde_json::to_value(view.json()).expect("plans serialise"))
+            htnc::output::pretty::pretty(&view.json()).expect("plans serialise")
         })
     });
 

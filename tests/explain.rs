@@ -267,6 +267,27 @@ fn cover_counts_stay_exact_beyond_128_bits() {
     }
 }
 
+#[test]
+fn the_cli_writes_counts_past_128_bits_as_json_integers_with_and_without_timings() {
+    let dir = common::scratch("big-counts");
+    let domain = dir.join("pairs.htn");
+    std::fs::write(
+        &domain,
+        "(defdomain pairs ((:operator (!a) () () ()) (:method (p) () ((!a) (!a))) (:method (q) () ((!a) (!a)))))",
+    )
+    .expect("write");
+    let obs = dir.join("obs.json");
+    std::fs::write(&obs, serde_json::json!({ "actions": vec![["!a"]; 300] }).to_string()).expect("write");
+    let (d, o) = (domain.to_str().expect("path"), obs.to_str().expect("path"));
+    let args = ["explain", d, o, "--parsimony", "top-level", "--max-covers", "3", "--format", "json"];
+    for extra in [None, Some("--timings")] {
+        let run = common::htnc(&[&args[..], extra.as_slice()].concat());
+        assert_eq!(run.code, 0, "{extra:?}: {}", run.stderr);
+        assert!(run.stdout.contains(&format!("\"top_level\": {},", pairs_count(300))), "{extra:?}");
+        assert_eq!(run.stdout.contains("\"timings\": {"), extra.is_some());
+    }
+}
+
 /// A nullable task that can also be empty through its own recursion (`c → () | c c c !p`) has
 /// astronomically many ways of being empty; one suffices for a ground task (a fuzz find).
 #[test]

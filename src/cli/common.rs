@@ -85,15 +85,21 @@ impl Timings {
         format!("timings: {}\n", parts.join(", "))
     }
 
-    /// Renders `value` as JSON with the timings (the render phase closed first) under
-    /// `timings`.
+    /// Renders `value` (a JSON object) with the timings (the render phase closed first) under
+    /// `timings`. The object's text gets one more member: going through a `serde_json::Value`
+    /// would turn counts past 64 bits into floats.
     pub fn json_with(&mut self, value: impl serde::Serialize) -> String {
-        let mut v = serde_json::to_value(value).unwrap_or(serde_json::Value::Null);
+        let compact = serde_json::to_string(&value);
         self.lap("render");
-        if let Some(map) = v.as_object_mut() {
-            map.insert("timings".to_string(), self.json());
+        let timings = self.json().to_string();
+        match compact {
+            Ok(text) => htnc::output::pretty::layout(&match text.strip_suffix('}') {
+                Some("{") => format!("{{\"timings\":{timings}}}"),
+                Some(members) => format!("{members},\"timings\":{timings}}}"),
+                None => text,
+            }),
+            Err(e) => json_error(&e),
         }
-        htnc::output::pretty::pretty(&v)
     }
 }
 
@@ -190,10 +196,12 @@ pub fn read_observations(
 
 /// Pretty JSON with a final newline (arrays of scalars on one line: `htnc::output::pretty`).
 pub fn json(value: &impl serde::Serialize) -> String {
-    match serde_json::to_value(value) {
-        Ok(v) => htnc::output::pretty::pretty(&v),
-        Err(e) => htnc::output::pretty::pretty(&serde_json::json!({ "error": e.to_string() })),
-    }
+    htnc::output::pretty::pretty(value).unwrap_or_else(|e| json_error(&e))
+}
+
+/// `{"error": MESSAGE}`, for output that could not be serialised.
+fn json_error(e: &serde_json::Error) -> String {
+    htnc::output::pretty::layout(&serde_json::json!({ "error": e.to_string() }).to_string())
 }
 
 /// Writes command output to stdout. A closed pipe (`htnc … | head`) ends output quietly.

@@ -2,75 +2,111 @@
 //! except that an array of scalars stays on one line.
 //!
 //! Trees list the actions under each node (`leaves`); one number per line, indented as deep as
-//! the node, made a plan or cover n levels deep print O(n³) bytes (706 MB for a 1,000-step
+//! the node, made a plan or cover n levels deep print O(n³) bytes (704 MB for a 1,000-step
 //! recursion). Inline, the same tree prints O(n²) bytes at most, and an action reads as
 //! `["!tick", 3]`.
-
-use std::fmt::Write;
-
-use serde_json::Value as Json;
+//!
+//! The layout is applied to serde_json's compact text, not to a `serde_json::Value`: a value
+//! cannot hold an integer past 64 bits (cover counts can be any size and are written as JSON
+//! integers), and a pass over text with a depth counter needs no stack however deep the tree.
 
 /// `value` as pretty JSON with a final newline.
-pub fn pretty(value: &Json) -> String {
-    let mut out = String::new();
-    write_value(value, 0, &mut out);
+pub fn pretty(value: &impl serde::Serialize) -> serde_json::Result<String> {
+    Ok(layout(&serde_json::to_string(value)?))
+}
+
+/// Lays out compact JSON text (as serde_json writes it: no whitespace outside strings).
+pub fn layout(compact: &str) -> String {
+    let bytes = compact.as_bytes();
+    let mut out = String::with_capacity(compact.len() * 2);
+    let mut depth = 0usize;
+    // Inside an array of scalars: its commas are followed by a space, not a new line.
+    let mut inline = false;
+    let mut at = 0;
+    while at < bytes.len() {
+        let b = bytes[at];
+        match b {
+            b'"' => {
+                let end = string_end(bytes, at);
+                out.push_str(&compact[at..end]);
+                at = end;
+                continue;
+            }
+            b'[' if scalars_only(bytes, at) => {
+                inline = true;
+                out.push('[');
+            }
+            b'[' | b'{' if matches!(bytes.get(at + 1), Some(b']' | b'}')) => {
+                out.push(b as char);
+                out.push(bytes[at + 1] as char);
+                at += 2;
+                continue;
+            }
+            b'[' | b'{' => {
+                depth += 1;
+                out.push(b as char);
+                newline(depth, &mut out);
+            }
+            b']' if inline => {
+                inline = false;
+                out.push(']');
+            }
+            b']' | b'}' => {
+                depth = depth.saturating_sub(1);
+                newline(depth, &mut out);
+                out.push(b as char);
+            }
+            b',' if inline => out.push_str(", "),
+            b',' => {
+                out.push(',');
+                newline(depth, &mut out);
+            }
+            b':' => out.push_str(": "),
+            _ => {
+                // A number or literal: copy up to the next delimiter in one piece.
+                let end = bytes[at..].iter().position(|c| b",:[]{}\"".contains(c)).map_or(bytes.len(), |n| at + n);
+                out.push_str(&compact[at..end]);
+                at = end;
+                continue;
+            }
+        }
+        at += 1;
+    }
     out.push('\n');
     out
 }
 
-fn write_value(value: &Json, depth: usize, out: &mut String) {
-    crate::stack::deep(|| match value {
-        Json::Array(items) if items.iter().all(is_scalar) => {
-            out.push('[');
-            for (i, item) in items.iter().enumerate() {
-                if i > 0 {
-                    out.push_str(", ");
-                }
-                scalar(item, out);
-            }
-            out.push(']');
+/// One past the closing quote of the string that opens at `start`.
+fn string_end(bytes: &[u8], start: usize) -> usize {
+    let mut at = start + 1;
+    while at < bytes.len() {
+        match bytes[at] {
+            b'\\' => at += 2,
+            b'"' => return at + 1,
+            _ => at += 1,
         }
-        Json::Array(items) => block(('[', ']'), items.iter().map(|v| (None, v)), depth, out),
-        Json::Object(members) if members.is_empty() => out.push_str("{}"),
-        Json::Object(members) => block(('{', '}'), members.iter().map(|(k, v)| (Some(k), v)), depth, out),
-        _ => scalar(value, out),
-    })
-}
-
-/// An array or object, one element or member per line, indented one level past `depth`.
-fn block<'a>(
-    (open, close): (char, char),
-    entries: impl Iterator<Item = (Option<&'a String>, &'a Json)>,
-    depth: usize,
-    out: &mut String,
-) {
-    out.push(open);
-    for (i, (key, value)) in entries.enumerate() {
-        out.push_str(if i > 0 { ",\n" } else { "\n" });
-        indent(depth + 1, out);
-        if let Some(key) = key {
-            scalar(&Json::from(key.as_str()), out);
-            out.push_str(": ");
-        }
-        write_value(value, depth + 1, out);
     }
+    bytes.len()
+}
+
+/// Whether the array opening at `start` holds no array or object. Scanning stops at the first
+/// one or at the array's end, so the look-ahead adds at most one pass over the text.
+fn scalars_only(bytes: &[u8], start: usize) -> bool {
+    let mut at = start + 1;
+    while at < bytes.len() {
+        match bytes[at] {
+            b'"' => at = string_end(bytes, at),
+            b']' => return true,
+            b'[' | b'{' => return false,
+            _ => at += 1,
+        }
+    }
+    true
+}
+
+fn newline(depth: usize, out: &mut String) {
     out.push('\n');
-    indent(depth, out);
-    out.push(close);
-}
-
-fn indent(depth: usize, out: &mut String) {
     out.extend(std::iter::repeat_n("  ", depth));
-}
-
-fn is_scalar(value: &Json) -> bool {
-    !matches!(value, Json::Array(_) | Json::Object(_))
-}
-
-/// A scalar in serde_json's own spelling (escapes, shortest round-tripping floats).
-fn scalar(value: &Json, out: &mut String) {
-    // Writing to a String cannot fail.
-    let _ = write!(out, "{value}");
 }
 
 #[cfg(test)]
@@ -80,16 +116,17 @@ mod tests {
     #[test]
     fn scalar_arrays_stay_on_one_line_and_the_rest_is_serde_jsons_layout() {
         let value = serde_json::json!({
-            "plan": [["!tick", 2], ["!tock", "a \"b\"", 1.5, null, true]],
+            "plan": [["!tick", 2], ["!tock", "a \"b\" [c], {d}: e\\", 1.5, null, true]],
             "leaves": [],
             "empty": {},
             "tree": {"task": ["count", 2], "children": [{"task": ["count", 1], "children": []}]},
+            "mixed": [1, {"k": [2]}],
         });
-        let text = pretty(&value);
+        let text = pretty(&value).expect("JSON");
         let expected = r#"{
   "plan": [
     ["!tick", 2],
-    ["!tock", "a \"b\"", 1.5, null, true]
+    ["!tock", "a \"b\" [c], {d}: e\\", 1.5, null, true]
   ],
   "leaves": [],
   "empty": {},
@@ -101,38 +138,43 @@ mod tests {
         "children": []
       }
     ]
-  }
+  },
+  "mixed": [
+    1,
+    {
+      "k": [2]
+    }
+  ]
 }
 "#;
         assert_eq!(text, expected);
-        assert_eq!(serde_json::from_str::<Json>(&text).expect("valid JSON"), value);
+        assert_eq!(serde_json::from_str::<serde_json::Value>(&text).expect("valid JSON"), value);
     }
 
     #[test]
-    fn a_tree_two_thousand_levels_deep_prints_on_a_small_stack() {
-        let text = std::thread::Builder::new()
-            .stack_size(128 << 10)
-            .spawn(|| {
-                let mut tree = Json::Array(Vec::new());
-                for i in 0..2_000 {
-                    let node = [("n".to_string(), Json::from(i)), ("children".to_string(), Json::Array(vec![tree]))];
-                    tree = Json::Object(node.into_iter().collect());
-                }
-                let text = pretty(&tree);
-                // serde_json's drop recurses once per level: take the tree apart level by level.
-                let mut parts = vec![tree];
-                while let Some(part) = parts.pop() {
-                    match part {
-                        Json::Array(items) => parts.extend(items),
-                        Json::Object(members) => parts.extend(members.into_iter().map(|(_, v)| v)),
-                        _ => {}
-                    }
-                }
-                text
-            })
+    fn integers_of_any_size_are_kept_digit_for_digit() {
+        #[derive(serde::Serialize)]
+        struct Counts {
+            count: Box<serde_json::value::RawValue>,
+            small: u128,
+        }
+        let big = format!("{}0", u128::MAX);
+        let count = serde_json::value::RawValue::from_string(big.clone()).expect("raw");
+        let text = pretty(&Counts { count, small: u128::MAX }).expect("JSON");
+        assert!(text.contains(&format!("\"count\": {big},")), "{text}");
+        assert!(text.contains(&format!("\"small\": {}\n", u128::MAX)), "{text}");
+    }
+
+    #[test]
+    fn a_tree_a_thousand_levels_deep_is_laid_out_on_a_small_stack() {
+        let compact = format!("{}{}", r#"{"n":1,"children":["#.repeat(1_000), "]}".repeat(1_000));
+        let lines = std::thread::Builder::new()
+            .stack_size(64 << 10)
+            .spawn(move || layout(&compact).lines().count())
             .expect("spawn")
             .join()
             .expect("no stack overflow");
-        assert_eq!(text.lines().count(), 2_000 * 5 + 1);
+        // Five lines a level (`{`, `\"n\"`, `\"children\": [`, `]`, `}`), four for the innermost.
+        assert_eq!(lines, 1_000 * 5 - 1);
     }
 }
