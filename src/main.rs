@@ -7,14 +7,14 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-/// Rendering a deep plan or covering tree as JSON recurses once per tree level inside
-/// serde_json, out of reach of `htnc::stack::deep`; a large stack keeps long plans safe.
+/// Serialising and dropping a deep plan's or covering tree's JSON recurse once per tree level
+/// inside serde, out of reach of `htnc::stack::deep`; a large stack keeps long plans safe.
 const STACK: usize = 1 << 30;
 
 fn main() -> ExitCode {
     let args = cli::Cli::parse();
     // A stack segment of our own on the main thread: a thread would cost its creation and join
-    // on every command (about a tenth of a short command's time), a segment one mapping.
+    // on every command (0.3 ms of `htnc hooks`' 2.4 here), a segment one mapping.
     match catch_unwind(AssertUnwindSafe(|| stacker::grow(STACK, || args.run()))) {
         Ok(Ok(code)) => code,
         Ok(Err(e)) => {
