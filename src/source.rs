@@ -9,6 +9,20 @@ pub fn canonical(text: &str) -> String {
     text.to_lowercase()
 }
 
+/// One past the closing quote of the string opening at `start` (the end of the text when it
+/// is never closed). `.htn` strings and JSON strings quote and escape alike (`"`, `\\`).
+pub fn string_end(bytes: &[u8], start: usize) -> usize {
+    let mut i = start + 1;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'\\' => i += 2,
+            b'"' => return i + 1,
+            _ => i += 1,
+        }
+    }
+    bytes.len()
+}
+
 /// The language a file is written in, which decides its reader and a few rules of checking.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Language {

@@ -10,6 +10,8 @@
 //! cannot hold an integer past 64 bits (cover counts can be any size and are written as JSON
 //! integers), and a pass over text with a depth counter needs no stack however deep the tree.
 
+use crate::source::string_end;
+
 /// `value` as pretty JSON with a final newline.
 pub fn pretty(value: &impl serde::Serialize) -> serde_json::Result<String> {
     Ok(layout(&serde_json::to_string(value)?))
@@ -74,19 +76,6 @@ pub fn layout(compact: &str) -> String {
     }
     out.push('\n');
     out
-}
-
-/// One past the closing quote of the string that opens at `start`.
-fn string_end(bytes: &[u8], start: usize) -> usize {
-    let mut at = start + 1;
-    while at < bytes.len() {
-        match bytes[at] {
-            b'\\' => at += 2,
-            b'"' => return at + 1,
-            _ => at += 1,
-        }
-    }
-    bytes.len()
 }
 
 /// Whether the array opening at `start` holds no array or object. Scanning stops at the first

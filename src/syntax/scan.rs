@@ -9,9 +9,11 @@
 //! parentheses inside them do not count.
 //!
 //! The lexical rules the reader and the token list share live here too: where an atom ends,
-//! where a string or block comment ends, and which atoms are numbers.
+//! where a string (`source::string_end`, which the JSON layout uses too) or block comment ends,
+//! and which atoms are numbers.
 
 use crate::source::Span;
+pub(super) use crate::source::string_end;
 
 /// Lists and block comments nested deeper than this are refused.
 pub const MAX_NESTING: usize = 256;
@@ -103,20 +105,6 @@ pub fn scan(text: &str) -> Scan {
         }
     }
     Scan::Clean
-}
-
-/// One past the closing quote of the string opening at `start` (the end of the text when it
-/// is never closed).
-pub(super) fn string_end(bytes: &[u8], start: usize) -> usize {
-    let mut i = start + 1;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'\\' => i += 2,
-            b'"' => return i + 1,
-            _ => i += 1,
-        }
-    }
-    bytes.len()
 }
 
 /// One past the `|#` closing the block comment opening at `start`, nested comments included;
