@@ -38,9 +38,9 @@ pub fn layout(compact: &str) -> String {
                 inline = true;
                 out.push('[');
             }
-            b'[' | b'{' if matches!(bytes.get(at + 1), Some(b']' | b'}')) => {
-                out.push(b as char);
-                out.push(bytes[at + 1] as char);
+            // An empty array is one of scalars (above).
+            b'{' if bytes.get(at + 1) == Some(&b'}') => {
+                out.push_str("{}");
                 at += 2;
                 continue;
             }
