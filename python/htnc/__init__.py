@@ -14,7 +14,7 @@ import os
 import re
 import warnings
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union, cast
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple, Union
 
 from . import _htnc
 from ._htnc import HtncError
@@ -57,11 +57,6 @@ def _source(obj: Any, what: str, default_name: str) -> Tuple[str, str]:
     if isinstance(obj, (Mapping, list, tuple)):
         return default_name, json.dumps(obj)
     raise TypeError(f"{what} must be a path, a text, or (JSON) a dict or list, not {type(obj).__name__}")
-
-
-def _json(text: str) -> Dict[str, Any]:
-    """An answer of the extension (always a JSON object)."""
-    return cast(Dict[str, Any], json.loads(text))
 
 
 def _path(obj: Union[str, "os.PathLike[str]", None]) -> Optional[str]:
@@ -143,7 +138,7 @@ class Domain:
         weighs ``most-probable``. Ctrl-C raises KeyboardInterrupt."""
         obs = _source(observations, "observations", "<observations>")
         prob = None if problem is None else _source(problem, "problem", "<problem>")
-        out = self._compiled.explain(
+        return self._compiled.explain(
             obs,
             parsimony,
             1000 if max_covers is None else max_covers,
@@ -155,7 +150,6 @@ class Domain:
             problem_name,
             None if priors is None else _source(priors, "priors", "<priors>.json"),
         )
-        return _json(out)
 
     def recognize(
         self,
@@ -169,7 +163,7 @@ class Domain:
     ) -> Dict[str, Any]:
         """``htnc recognize --format json``: the goals a plan prefix may serve, most probable
         first (``priors`` from ``htnc priors``; uniform method choice without)."""
-        out = self._compiled.recognize(
+        return self._compiled.recognize(
             _source(observations, "observations", "<observations>"),
             None if priors is None else _source(priors, "priors", "<priors>.json"),
             top,
@@ -177,7 +171,6 @@ class Domain:
             _path(common_state),
             max_interleave,
         )
-        return _json(out)
 
     def plan(
         self,
@@ -203,16 +196,15 @@ class Domain:
             facts = " ".join(_atom(f, f"fact {i}") for i, f in enumerate(problem_or_state))
             network = " ".join(_atom(t, f"task {i}") for i, t in enumerate(tasks))
             problem = ("<problem>", f"(defproblem python {self.name} ({facts}) ({network}))")
-        out = self._compiled.plan(problem, name, 1 if all is None else all, seed, timeout, max_depth, final_state)
-        return _json(out)
+        return self._compiled.plan(problem, name, 1 if all is None else all, seed, timeout, max_depth, final_state)
 
     def causes(self) -> Dict[str, Any]:
         """``htnc compile --emit causes --format json``: the inverted table EXPLAIN uses."""
-        return _json(self._compiled.causes())
+        return self._compiled.causes()
 
     def planner(self) -> Dict[str, Any]:
         """``htnc compile --emit planner --format json``: the forward decomposition table."""
-        return _json(self._compiled.planner())
+        return self._compiled.planner()
 
     def imitate(
         self,
@@ -228,14 +220,13 @@ class Domain:
         if profile is None and self._path is not None:
             beside = Path(self._path).with_suffix(".scene.json")
             profile = beside if beside.is_file() else None
-        out = self._compiled.imitate(
+        return self._compiled.imitate(
             _source(demo, "demo", "<demo>"),
             _source(scene, "scene", "<scene>"),
             None if demo_scene is None else _source(demo_scene, "demo_scene", "<demo scene>"),
             None if profile is None else _source(profile, "profile", "<profile>"),
             timeout,
         )
-        return _json(out)
 
     def evaluate(
         self,
@@ -248,8 +239,7 @@ class Domain:
     ) -> Dict[str, Any]:
         """``htnc eval --output``: explain every session of a plan corpus (JSON lines) and
         score it against its goal; the report as a dict."""
-        out = self._compiled.evaluate(os.fspath(corpus), _path(common_state), limit, skip, timeout_per_session, jobs)
-        return _json(out)
+        return self._compiled.evaluate(os.fspath(corpus), _path(common_state), limit, skip, timeout_per_session, jobs)
 
 
 def load(path_or_text: SourceLike, hooks: Optional[HooksLike] = None, *, name: Optional[str] = None) -> Domain:

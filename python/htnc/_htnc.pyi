@@ -1,4 +1,4 @@
-"""The extension module: sources as (name, text) pairs, answers as the CLI's JSON text."""
+"""The extension module: sources as (name, text) pairs, answers as the CLI's JSON built as dicts and lists."""
 
 from typing import Any, Callable, Dict, Iterable, List, Optional, Set, Tuple
 
@@ -33,7 +33,7 @@ class Domain:
         problem: Optional[Text],
         problem_name: Optional[str],
         priors: Optional[Text],
-    ) -> str: ...
+    ) -> Dict[str, Any]: ...
     def recognize(
         self,
         observations: Text,
@@ -42,7 +42,7 @@ class Domain:
         timeout: Optional[float],
         common_state: Optional[str],
         max_interleave: Optional[int],
-    ) -> str: ...
+    ) -> Dict[str, Any]: ...
     def plan(
         self,
         problem: Text,
@@ -52,12 +52,12 @@ class Domain:
         timeout: Optional[float],
         max_depth: Optional[int],
         final_state: bool,
-    ) -> str: ...
-    def causes(self) -> str: ...
-    def planner(self) -> str: ...
+    ) -> Dict[str, Any]: ...
+    def causes(self) -> Dict[str, Any]: ...
+    def planner(self) -> Dict[str, Any]: ...
     def imitate(
         self, demo: Text, scene: Text, demo_scene: Optional[Text], profile: Optional[Text], timeout: Optional[float]
-    ) -> str: ...
+    ) -> Dict[str, Any]: ...
     def evaluate(
         self,
         corpus: str,
@@ -66,7 +66,7 @@ class Domain:
         skip: int,
         timeout_per_session: Optional[float],
         jobs: int,
-    ) -> str: ...
+    ) -> Dict[str, Any]: ...
 
 def compile(
     name: str, text: str, hooks: Optional[Dict[str, Tuple[Callable[..., Any], str, Any]]] = None

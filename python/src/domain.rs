@@ -1,4 +1,4 @@
-//! `Domain`: a compiled domain and what runs on it, each answer the CLI's JSON text.
+//! `Domain`: a compiled domain and what runs on it, each answer the CLI's JSON as Python objects.
 
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -65,8 +65,10 @@ fn seconds(timeout: Option<f64>) -> PyResult<Option<Duration>> {
         .transpose()
 }
 
-fn to_json(v: impl serde::Serialize) -> PyResult<String> {
-    serde_json::to_string(&v).map_err(|e| PyValueError::new_err(e.to_string()))
+/// The CLI's JSON of `v`, as Python objects.
+fn to_python(py: Python<'_>, v: impl serde::Serialize) -> PyResult<Py<PyAny>> {
+    let text = serde_json::to_string(&v).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    Ok(crate::json::to_python(py, &text)?.unbind())
 }
 
 impl Domain {
@@ -161,7 +163,7 @@ impl Domain {
         problem: Option<Text>,
         problem_name: Option<String>,
         priors: Option<Text>,
-    ) -> PyResult<String> {
+    ) -> PyResult<Py<PyAny>> {
         let model = self.model(priors)?;
         let parsimony: Parsimony = serde_json::from_value(serde_json::Value::String(parsimony.to_string()))
             .map_err(|_| PyValueError::new_err(format!("`{parsimony}` is no parsimony criterion")))?;
@@ -190,7 +192,7 @@ impl Domain {
             obs: &obs,
             explanation: &explanation,
         };
-        to_json(view.json())
+        to_python(py, view.json())
     }
 
     /// `htnc plan --format json`.
@@ -206,7 +208,7 @@ impl Domain {
         timeout: Option<f64>,
         max_depth: Option<usize>,
         final_state: bool,
-    ) -> PyResult<String> {
+    ) -> PyResult<Py<PyAny>> {
         if plans == 0 {
             return Err(PyValueError::new_err("all= needs at least 1"));
         }
@@ -229,7 +231,7 @@ impl Domain {
             outcome: &outcome,
             stats: None,
         };
-        to_json(view.json())
+        to_python(py, view.json())
     }
 
     /// `htnc recognize --format json`, on observations (a plan prefix).
@@ -244,7 +246,7 @@ impl Domain {
         timeout: Option<f64>,
         common_state: Option<String>,
         max_interleave: Option<usize>,
-    ) -> PyResult<String> {
+    ) -> PyResult<Py<PyAny>> {
         let d = self.compiled();
         let model = self.model(priors)?.unwrap_or_else(|| explain::Model::uniform(&d.domain));
         let common = match &common_state {
@@ -258,18 +260,18 @@ impl Domain {
             interruptible(py, || htnc::recognize::recognize(&d.domain, &d.causes, &obs, &model, &options))?
                 .map_err(|e| raise(py, &vec![(&e as &dyn Diagnostic, self.source())]))?;
         let view = htnc::output::recognition::View { domain: &d.domain, recognition: &recognition, top, truth: None };
-        to_json(view.json())
+        to_python(py, view.json())
     }
 
     /// `htnc compile --emit causes --format json`.
-    fn causes(&self) -> PyResult<String> {
+    fn causes(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
         let d = self.compiled();
-        to_json(htnc::output::tables::causes_json(&d.domain, &d.causes))
+        to_python(py, htnc::output::tables::causes_json(&d.domain, &d.causes))
     }
 
     /// `htnc compile --emit planner --format json`.
-    fn planner(&self) -> PyResult<String> {
-        to_json(htnc::output::tables::planner_json(&self.compiled().domain))
+    fn planner(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        to_python(py, htnc::output::tables::planner_json(&self.compiled().domain))
     }
 
     /// `htnc imitate --format json`.
@@ -282,7 +284,7 @@ impl Domain {
         demo_scene: Option<Text>,
         profile: Option<Text>,
         timeout: Option<f64>,
-    ) -> PyResult<String> {
+    ) -> PyResult<Py<PyAny>> {
         let fail = |e: &dyn Diagnostic, s: &Source| raise(py, &vec![(e, s)]);
         let profile = match profile {
             Some((name, text)) => Profile::from_json(&text).map_err(|e| fail(&e, &Source::new(name, text.clone())))?,
@@ -305,7 +307,7 @@ impl Domain {
         let d = self.compiled();
         let im = interruptible(py, || imitation::imitate(d, &obs, &demo_scene, &scene, &profile, &options))?
             .map_err(|e| fail(&e, self.source()))?;
-        to_json(htnc::output::imitation::View { domain: &d.domain, imitation: &im }.json())
+        to_python(py, htnc::output::imitation::View { domain: &d.domain, imitation: &im }.json())
     }
 
     /// `htnc eval --output`: the report, as JSON.
@@ -320,7 +322,7 @@ impl Domain {
         skip: usize,
         timeout_per_session: Option<f64>,
         jobs: usize,
-    ) -> PyResult<String> {
+    ) -> PyResult<Py<PyAny>> {
         let blank = Source::new("", "");
         let fail =
             |errors: &[eval::CorpusError]| raise(py, &errors.iter().map(|e| (e as &dyn Diagnostic, &blank)).collect());
@@ -334,6 +336,6 @@ impl Domain {
         let started = Instant::now();
         let outcomes =
             interruptible(py, || eval::evaluate(&d.domain, &d.causes, &common, &sessions, &options, &|| {}))?;
-        to_json(eval::Report::new(&outcomes, started.elapsed().as_secs_f64(), eval::peak_memory()))
+        to_python(py, eval::Report::new(&outcomes, started.elapsed().as_secs_f64(), eval::peak_memory()))
     }
 }

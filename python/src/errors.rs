@@ -33,7 +33,7 @@ pub fn raise(py: Python<'_>, failure: &Failure<'_>) -> PyErr {
 
 fn fill(py: Python<'_>, err: &PyErr, rendered: &str, json: &[serde_json::Value]) -> PyResult<()> {
     let value = err.value(py);
-    let all = crate::run::from_json(py, &serde_json::Value::Array(json.to_vec()))?;
+    let all = crate::json::to_python(py, &serde_json::Value::Array(json.to_vec()).to_string())?;
     let first = all.get_item(0).ok();
     for key in ["code", "message", "labels", "severity", "help", "file"] {
         let v = match first.as_ref().and_then(|f| f.cast::<PyDict>().ok()) {

@@ -1,11 +1,12 @@
 //! `htnc._htnc`: the extension module under the `htnc` Python package. It takes sources as
-//! (name, text) pairs and hands results back as the CLI's JSON text; the package around it
-//! reads paths, dicts and JSON strings, and turns the JSON into dicts and lists.
+//! (name, text) pairs and hands results back as the CLI's JSON, built as dicts and lists; the
+//! package around it reads paths, dicts and JSON strings.
 
 mod copct;
 mod domain;
 mod errors;
 mod hooks;
+mod json;
 mod run;
 
 use pyo3::prelude::*;

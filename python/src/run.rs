@@ -1,4 +1,4 @@
-//! Running htnc without the GIL, interruptible by Ctrl-C, and handing JSON back to Python.
+//! Running htnc without the GIL, interruptible by Ctrl-C.
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::mpsc::{RecvTimeoutError, channel};
@@ -58,9 +58,4 @@ pub fn interruptible<T: Send>(py: Python<'_>, work: impl FnOnce() -> T + Send) -
         }
         None => Err(PyRuntimeError::new_err("htnc's worker thread ended without an answer (a bug; please report it)")),
     }
-}
-
-/// A JSON value as Python objects (dicts keep the keys' order).
-pub fn from_json<'py>(py: Python<'py>, json: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
-    py.import("json")?.call_method1("loads", (json.to_string(),))
 }

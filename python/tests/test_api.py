@@ -61,6 +61,40 @@ def _problem_file(state, tasks):
     return path
 
 
+def test_plans_and_covers_of_any_depth_come_back_as_dicts():
+    # 2,000 steps by right recursion: a tree 2,000 levels deep, 4,000 levels of JSON, past
+    # the recursion limit that json.loads (and so this package, before) stops at.
+    countdown = htnc.load(ROOT / "tests/cases/ok/countdown.htn")
+    n = 2000
+    plan = countdown.plan([], [["count", n]])["plans"][0]
+    assert plan["actions"] == [["!tick", i] for i in range(n, 0, -1)]
+    explanation = countdown.explain({"actions": plan["actions"]}, max_covers=1)
+    assert explanation["counts"]["top_level"] == 1
+    for tree in (plan["tree"], explanation["covers"][0]["roots"][0]["tree"]):
+        depth = 0
+        while tree["children"]:
+            assert tree["task"] == ["count", n - depth] and tree["leaves"] == list(range(depth, n))
+            tree, depth = tree["children"][1], depth + 1
+        assert depth == n and tree["task"] == ["count", 0]
+
+
+def test_counts_past_64_bits_are_exact_python_ints(tmp_path):
+    domain = tmp_path / "pairs.htn"
+    domain.write_text("(defdomain pairs ((:operator (!a) () () ()) (:method (p) () ((!a) (!a))) (:method (q) () ((!a) (!a)))))")
+    obs = tmp_path / "obs.json"
+    n = 300
+    obs.write_text(json.dumps({"actions": [["!a"]] * n}))
+    # Tilings of n actions by single actions and pairs, each pair either p or q.
+    ending_in_pair, ending_in_single = [1], [0]
+    for i in range(1, n + 1):
+        pair = 2 * (ending_in_pair[i - 2] + ending_in_single[i - 2]) if i >= 2 else 0
+        ending_in_single.append(ending_in_pair[i - 1])
+        ending_in_pair.append(pair)
+    explanation = htnc.load(domain).explain(obs, "top-level", max_covers=3)
+    assert explanation["counts"]["top_level"] == ending_in_pair[n] + ending_in_single[n] > 2**128
+    assert explanation == cli_json("explain", domain, obs, "--parsimony", "top-level", "--max-covers", "3")
+
+
 def test_the_compiled_tables_equal_compile_emit():
     monroe = htnc.load(ROOT / "domains/monroe.htn")
     assert monroe.causes() == cli_json("compile", "domains/monroe.htn", "--emit", "causes")
