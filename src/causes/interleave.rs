@@ -89,7 +89,8 @@ impl Interleaving {
         }
         let words = domain.tasks.len().div_ceil(64);
         let fill = fill_sets(domain, words);
-        let mut trie = vec![TrieNode { fill: vec![0; words].into(), ..TrieNode::default() }];
+        // Each node's fill is gathered once the trie is complete (below).
+        let mut trie = vec![TrieNode::default()];
         let mut order: Option<((u32, usize), Precedence)> = None;
         for (id, e) in entries.iter().enumerate() {
             let key = (e.method.0, e.branch);
@@ -106,7 +107,7 @@ impl Interleaving {
                     Some(next) => next as usize,
                     None => {
                         let next = trie.len() as u32;
-                        trie.push(TrieNode { fill: vec![0; words].into(), ..TrieNode::default() });
+                        trie.push(TrieNode::default());
                         trie[at].steps.push(Step { task: child.task, after, next });
                         next as usize
                     }
