@@ -187,7 +187,7 @@ fn same_so_far(entries: &[CauseEntry], subtasks: &[EntrySubtasks], a: usize, b: 
 
 /// The earlier kept children child `m` must follow, without those implied by the others.
 fn immediate_predecessors(order: &Precedence, kept: &[usize], m: usize) -> After {
-    let before: Vec<usize> = (0..m).filter(|&i| order.before(kept[i], kept[m])).collect();
+    let before: SmallVec<[usize; 8]> = (0..m).filter(|&i| order.before(kept[i], kept[m])).collect();
     before
         .iter()
         .copied()
