@@ -6,7 +6,9 @@ use std::sync::Arc;
 /// to lower case (Unicode lower-casing) where text enters (files, JSON, registered hook names),
 /// and nothing later compares case.
 pub fn canonical(text: &str) -> String {
-    text.to_lowercase()
+    // Most names are lower-case ASCII already, and copying them is far cheaper than Unicode
+    // lower-casing, which goes character by character.
+    if text.bytes().all(|b| b.is_ascii() && !b.is_ascii_uppercase()) { text.to_owned() } else { text.to_lowercase() }
 }
 
 /// One past the closing quote of the string opening at `start` (the end of the text when it
@@ -157,7 +159,16 @@ impl From<Span> for miette::SourceSpan {
 
 #[cfg(test)]
 mod tests {
-    use super::Source;
+    use super::{Source, canonical};
+
+    #[test]
+    fn canonical_names_are_lower_case_in_unicode_and_ascii_alike() {
+        for (text, expected) in
+            [("pick-up", "pick-up"), ("Pick-UP", "pick-up"), ("ÄPFEL", "äpfel"), ("ΣΊΣΥΦΟΣ", "σίσυφος")]
+        {
+            assert_eq!(canonical(text), expected);
+        }
+    }
 
     #[test]
     fn columns_count_characters_and_lines_start_at_one() {

@@ -6,6 +6,7 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use std::sync::{Arc, LazyLock, RwLock};
 
 use indexmap::IndexSet;
+use rustc_hash::FxBuildHasher;
 
 /// An interned, canonical (lower-case) name.
 ///
@@ -18,7 +19,8 @@ use indexmap::IndexSet;
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Symbol(u32);
 
-static TABLE: LazyLock<RwLock<IndexSet<&'static str>>> = LazyLock::new(Default::default);
+/// Hashed with Fx, as rustc's interner is: names are short, and SipHash was a fifth of interning.
+static TABLE: LazyLock<RwLock<IndexSet<&'static str, FxBuildHasher>>> = LazyLock::new(Default::default);
 
 /// Scoped symbols have the top bit set, a scope generation in the next bits and an index.
 const SCOPED: u32 = 1 << 31;
@@ -30,7 +32,7 @@ static NEXT_GENERATION: AtomicU32 = AtomicU32::new(0);
 
 struct ScopeTable {
     generation: u32,
-    names: IndexSet<Arc<str>>,
+    names: IndexSet<Arc<str>, FxBuildHasher>,
 }
 
 thread_local! {
@@ -170,7 +172,7 @@ impl Symbol {
                 return SymbolScope { owner: false };
             }
             let generation = NEXT_GENERATION.fetch_add(1, Ordering::Relaxed) % GENERATIONS;
-            *s = Some(ScopeTable { generation, names: IndexSet::new() });
+            *s = Some(ScopeTable { generation, names: IndexSet::default() });
             SymbolScope { owner: true }
         })
     }
