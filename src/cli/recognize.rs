@@ -119,7 +119,7 @@ fn read_input(
     let session = serde_json::from_str::<serde_json::Value>(&source.text).ok().filter(|j| j.get("goal").is_some());
     let Some(json) = session else {
         let obs = common::read_observations(loaded, d, path, common)?;
-        return Ok(obs.map(|o| (o, None)));
+        return Ok(obs.map(|o| (std::mem::ManuallyDrop::into_inner(o), None)));
     };
     let line = json.to_string();
     let sessions = match eval::parse_corpus(line.as_bytes(), &path.display().to_string(), None) {
