@@ -39,7 +39,7 @@ pub fn read(path: &Path) -> Result<Source, CliError> {
 
 /// What a command loads, never freed: the process ends soon after and the kernel takes the
 /// memory back at once, where dropping a compiled domain's tables and an observed run's states
-/// took 3-4% of the instructions of a `check` or an `explain`.
+/// took 1-4% of a command's instructions (3.7% of checking Monroe).
 pub type Kept<T> = ManuallyDrop<T>;
 
 /// Loads files with the built-in hooks.
