@@ -189,6 +189,23 @@ fn wrong_actions_are_located_in_every_json_form() {
     }
 }
 
+/// A SMILE step's argument that is no value is reported at its own place in `args`, whichever
+/// it is (the reader once counted from 1 and pointed at the next argument).
+#[test]
+fn a_bad_smile_argument_is_reported_where_it_stands() {
+    let d = common::domain("domains/baxter.htn");
+    for (args, bad) in [(r#"[{"x": 1}, "dock-body"]"#, 0), (r#"[2.0, {"x": 1}]"#, 1)] {
+        let text = format!(
+            r#"{{"steps": [{{"state": {{"objects": {{"dock-body": "DockBody"}}, "gripping": ["nothing", "nothing"]}}, "task": "move arm and grasp", "args": {args}}}]}}"#
+        );
+        let source = htnc::Source::new("bad.json", text.as_str());
+        let errs = htnc::explain::observations::read(&source, &d.domain).expect_err("a bad argument");
+        assert!(errs[0].to_string().contains(&format!("$.steps[0].args[{bad}]")), "{args}: {}", errs[0]);
+        let label = miette::Diagnostic::labels(&errs[0]).and_then(|mut l| l.next()).expect("a label");
+        assert_eq!(&text[label.offset()..label.offset() + label.len()], r#"{"x": 1}"#, "{args}");
+    }
+}
+
 #[test]
 fn every_parsimony_criterion_on_gmr() {
     // Covers: <t> (9 nodes, every chain 2 deep), <g m z> (8 nodes, shortest chain 0) and

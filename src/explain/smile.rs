@@ -66,13 +66,10 @@ fn state_facts(state: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &Json
 }
 
 fn args(step: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> Option<Box<[Value]>> {
-    let Some(items) = step.get("args").filter(|a| a.is_array()) else {
+    let Some(items) = step.get("args").and_then(|a| a.as_array()) else {
         return shapes.expect(&at.key("args"), "an array of arguments");
     };
-    // The arguments as a task without a name: reuse the task reader on `["", ARG…]`.
-    let mut task = vec![serde_json::Value::String(String::new())];
-    task.extend(items.as_array().into_iter().flatten().cloned());
-    shapes.task_with(&serde_json::Value::Array(task), &at.key("args"), Value::from_json_with_matrices).map(|(_, a)| a)
+    shapes.values_with(items, &at.key("args"), 0, Value::from_json_with_matrices)
 }
 
 fn name(step: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> Option<String> {

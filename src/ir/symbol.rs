@@ -19,7 +19,7 @@ use rustc_hash::FxBuildHasher;
 #[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Symbol(u32);
 
-/// Hashed with Fx, as rustc's interner is: names are short, and SipHash was a fifth of interning.
+/// Hashed with Fx, as rustc's interner is: names are short, and SipHash was a quarter of interning.
 static TABLE: LazyLock<RwLock<IndexSet<&'static str, FxBuildHasher>>> = LazyLock::new(Default::default);
 
 /// Scoped symbols have the top bit set, a scope generation in the next bits and an index.

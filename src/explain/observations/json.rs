@@ -58,14 +58,25 @@ impl<'a, 'l> Shapes<'a, 'l> {
             Some(n) => Symbol::intern(&canonical(n)),
             None => return self.expect(&at.index(0), "a name (a string)"),
         };
-        let mut args = Vec::with_capacity(items.len().saturating_sub(1));
-        for (i, a) in items.iter().enumerate().skip(1) {
+        Some((name, self.values_with(&items[1..], at, 1, value)?))
+    }
+
+    /// Values converted by `value`: `items` stand in the array at `at` from index `first` on.
+    pub fn values_with<E: std::fmt::Display>(
+        &mut self,
+        items: &[serde_json::Value],
+        at: &JsonPath,
+        first: usize,
+        value: impl Fn(&serde_json::Value) -> Result<Value, E>,
+    ) -> Option<Box<[Value]>> {
+        let mut values = Vec::with_capacity(items.len());
+        for (i, a) in items.iter().enumerate() {
             match value(a) {
-                Ok(v) => args.push(v),
-                Err(e) => return self.with_help(&at.index(i), "a value", e.to_string()),
+                Ok(v) => values.push(v),
+                Err(e) => return self.with_help(&at.index(first + i), "a value", e.to_string()),
             }
         }
-        Some((name, args.into()))
+        Some(values.into())
     }
 
     /// `[FACT…]`.
