@@ -25,6 +25,12 @@ pub fn string_end(bytes: &[u8], start: usize) -> usize {
     bytes.len()
 }
 
+/// One past the JSON number or literal (`true`, `false`, `null`) starting at `start`: the next
+/// delimiter or whitespace, or the end of the text.
+pub fn json_scalar_end(bytes: &[u8], start: usize) -> usize {
+    bytes[start..].iter().position(|c| b",:[]{}\" \n\r\t".contains(c)).map_or(bytes.len(), |n| start + n)
+}
+
 /// The language a file is written in, which decides its reader and a few rules of checking.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Language {

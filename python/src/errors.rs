@@ -5,7 +5,7 @@ use htnc::Source;
 use htnc::diagnostics::{Style, render, to_json};
 use miette::Diagnostic;
 use pyo3::create_exception;
-use pyo3::exceptions::PyException;
+use pyo3::exceptions::{PyException, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -33,7 +33,8 @@ pub fn raise(py: Python<'_>, failure: &Failure<'_>) -> PyErr {
 
 fn fill(py: Python<'_>, err: &PyErr, rendered: &str, json: &[serde_json::Value]) -> PyResult<()> {
     let value = err.value(py);
-    let all = crate::json::to_python(py, &serde_json::Value::Array(json.to_vec()).to_string())?;
+    let text = serde_json::to_string(json).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let all = crate::json::to_python(py, &text)?;
     let first = all.get_item(0).ok();
     for key in ["code", "message", "labels", "severity", "help", "file"] {
         let v = match first.as_ref().and_then(|f| f.cast::<PyDict>().ok()) {

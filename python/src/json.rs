@@ -7,7 +7,7 @@
 //! reader walks serde_json's text with a stack of open containers instead: any depth, and
 //! integers of any size become Python ints.
 
-use htnc::source::string_end;
+use htnc::source::{json_scalar_end, string_end};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString};
@@ -58,7 +58,7 @@ pub fn to_python<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>
                 (s.into_any(), end)
             }
             _ => {
-                let end = bytes[at..].iter().position(|c| b",:[]{} \n\r\t".contains(c)).map_or(bytes.len(), |n| at + n);
+                let end = json_scalar_end(bytes, at);
                 (scalar(py, &text[at..end]).ok_or_else(|| malformed(at))??, end)
             }
         };

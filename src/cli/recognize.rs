@@ -108,18 +108,16 @@ fn read_common(path: Option<&Path>) -> Result<Vec<Fact>, CliError> {
     }
 }
 
+/// Observations to recognise, and their goal when they are a corpus session.
+type Input = (common::Kept<Observations>, Option<htnc::tree::Intention>);
+
 /// The observations, and the goal when the input is a corpus session.
-fn read_input(
-    loaded: &Loaded,
-    d: &CompiledDomain,
-    path: &Path,
-    common: &[Fact],
-) -> Result<Option<(Observations, Option<htnc::tree::Intention>)>, CliError> {
+fn read_input(loaded: &Loaded, d: &CompiledDomain, path: &Path, common: &[Fact]) -> Result<Option<Input>, CliError> {
     let source = common::read(path)?;
     let session = serde_json::from_str::<serde_json::Value>(&source.text).ok().filter(|j| j.get("goal").is_some());
     let Some(json) = session else {
         let obs = common::read_observations(loaded, d, path, common)?;
-        return Ok(obs.map(|o| (std::mem::ManuallyDrop::into_inner(o), None)));
+        return Ok(obs.map(|o| (o, None)));
     };
     let line = json.to_string();
     let sessions = match eval::parse_corpus(line.as_bytes(), &path.display().to_string(), None) {
@@ -133,7 +131,7 @@ fn read_input(
     };
     let s = &sessions[0];
     match s.replay(&d.domain, common) {
-        Ok(obs) => Ok(Some((obs, s.goal(&d.domain)))),
+        Ok(obs) => Ok(Some((std::mem::ManuallyDrop::new(obs), s.goal(&d.domain)))),
         Err(errors) => {
             for e in &errors {
                 eprint!("{}", render(e, &source, common::style()));

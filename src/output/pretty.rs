@@ -10,7 +10,7 @@
 //! cannot hold an integer past 64 bits (cover counts can be any size and are written as JSON
 //! integers), and a pass over text with a depth counter needs no stack however deep the tree.
 
-use crate::source::string_end;
+use crate::source::{json_scalar_end, string_end};
 
 /// `value` as pretty JSON with a final newline.
 pub fn pretty(value: &impl serde::Serialize) -> serde_json::Result<String> {
@@ -66,7 +66,7 @@ pub fn layout(compact: &str) -> String {
             b':' => out.push_str(": "),
             _ => {
                 // A number or literal: copy up to the next delimiter in one piece.
-                let end = bytes[at..].iter().position(|c| b",:[]{}\"".contains(c)).map_or(bytes.len(), |n| at + n);
+                let end = json_scalar_end(bytes, at);
                 out.push_str(&compact[at..end]);
                 at = end;
                 continue;
