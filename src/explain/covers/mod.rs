@@ -7,7 +7,7 @@
 //! it, come out of one pass over the states, however many covers there are. Enumerating
 //! covers is then a walk that never enters a dead end.
 
-use rustc_hash::FxHashMap;
+use hashbrown::HashTable;
 use smallvec::SmallVec;
 
 use super::count::Count;
@@ -102,8 +102,9 @@ pub struct Graph {
     pub states: Vec<State>,
     /// Every state's edges, one state's after another: (next root, state it leads to).
     edges: Vec<(NodeId, u32)>,
-    /// States by position followed by window (looked up by slice, without allocating a key).
-    index: FxHashMap<SmallVec<[NodeId; 5]>, u32>,
+    /// States by the hash of their position and window: the states themselves hold the keys,
+    /// so looking one up builds no key and the index stores none.
+    index: HashTable<u32>,
     /// How many completions each state has, in all and attaining each optimum.
     tallies: Tallies,
     n: u32,

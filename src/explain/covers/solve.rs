@@ -4,8 +4,11 @@
 //! Counts are `u128` while they fit, which is nearly always; a sum that does not fit starts the
 //! search again with exact counts, so the hot structures never carry arbitrary precision.
 
-use std::collections::hash_map::Entry;
 use std::convert::Infallible;
+use std::hash::Hasher;
+
+use hashbrown::HashTable;
+use rustc_hash::FxHasher;
 
 use smallvec::SmallVec;
 
@@ -60,6 +63,14 @@ impl Number for Count {
     }
 }
 
+/// The hash of a state's key: its position, then its window.
+fn state_hash(pos: u32, window: &[NodeId]) -> u64 {
+    let mut h = FxHasher::default();
+    h.write_u32(pos);
+    window.iter().for_each(|&n| h.write_u32(n));
+    h.finish()
+}
+
 /// Why a search stopped before the end.
 enum Stop<O> {
     Interrupted(Interrupted),
@@ -110,7 +121,7 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
             n: n as u32,
             states: Vec::with_capacity(4 * n + 1),
             edges: Vec::with_capacity(4 * n),
-            index: rustc_hash::FxHashMap::with_capacity_and_hasher(4 * n + 1, Default::default()),
+            index: HashTable::with_capacity(4 * n + 1),
             tallies: Tallies::default(),
         };
         Solver { cx, table, deadline, graph, tallies: Vec::with_capacity(4 * n + 1), pending: Vec::new(), ticks: 0 }
@@ -154,7 +165,8 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
             let keep = self.cx.causes.max_len.saturating_sub(1);
             let mut w = Window::new();
             if keep > 0 {
-                w.extend_from_slice(&window[(window.len() + 1).saturating_sub(keep)..]);
+                // `from_slice` copies at once, where `extend_from_slice` goes through a generic insert.
+                w = Window::from_slice(&window[(window.len() + 1).saturating_sub(keep)..]);
                 w.push(root);
             }
             let end = node.end;
@@ -206,14 +218,13 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
     /// The state at `pos` after `window`, and whether it is new and still to be explored
     /// (a terminal state is complete at once).
     fn state(&mut self, pos: u32, window: &[NodeId]) -> Result<(u32, bool), Stop<N::Overflow>> {
-        let mut key: SmallVec<[NodeId; 5]> = SmallVec::new();
-        key.push(pos);
-        key.extend_from_slice(window);
-        let id = self.graph.states.len() as u32;
-        match self.graph.index.entry(key) {
-            Entry::Occupied(known) => return Ok((*known.get(), false)),
-            Entry::Vacant(new) => new.insert(id),
-        };
+        let hash = state_hash(pos, window);
+        let states = &self.graph.states;
+        let same = |&id: &u32| states[id as usize].pos == pos && *states[id as usize].window == *window;
+        if let Some(&known) = self.graph.index.find(hash, same) {
+            return Ok((known, false));
+        }
+        let id = states.len() as u32;
         self.ticks += 1;
         if self.ticks.is_multiple_of(256) && self.deadline.passed() {
             return Err(Stop::Interrupted(Interrupted::TimedOut));
@@ -227,6 +238,8 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
             best: OBJECTIVES.map(|o| if terminal { o.identity() } else { 0 }),
         });
         self.tallies.push(Tally { best_count: std::array::from_fn(|_| count.clone()), count });
+        let states = &self.graph.states;
+        self.graph.index.insert_unique(hash, id, |&s| state_hash(states[s as usize].pos, &states[s as usize].window));
         Ok((id, !terminal))
     }
 
