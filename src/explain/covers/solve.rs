@@ -12,7 +12,7 @@ use rustc_hash::FxHasher;
 
 use smallvec::SmallVec;
 
-use super::{Graph, OBJECTIVES, State, Tallies, Tally, Window};
+use super::{Graph, OBJECTIVES, State, Suffixes, Tallies, Tally, Window};
 use crate::deadline::Deadline;
 use crate::explain::count::Count;
 use crate::explain::table::{Cx, Interrupted, NodeId, Table};
@@ -111,6 +111,9 @@ struct Visit {
     waiting: Option<NodeId>,
     /// Where this state's edges start in `Solver::pending`.
     pending: usize,
+    /// The CAUSES prefixes the state's window's suffixes spell: a next root then costs one
+    /// trie step per suffix, not a walk from the trie's root for each.
+    suffixes: Suffixes,
 }
 
 impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
@@ -130,9 +133,9 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
     /// Explores every state reachable from the start, depth first, without recursion: a cover
     /// of N single-observation roots is a path N states long.
     fn solve(mut self) -> Result<Graph, Stop<N::Overflow>> {
-        let mut stack = match self.state(0, &[])? {
+        let mut stack = match self.state(0, Window::new())? {
             (_, false) => Vec::new(),
-            (id, true) => vec![self.visit(id, 0)],
+            (id, true) => vec![self.visit(id, 0, Suffixes::new())],
         };
         while let Some(v) = stack.last_mut() {
             match self.advance(v)? {
@@ -157,24 +160,27 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
         for root in v.roots.by_ref() {
             // Roots follow one another: one whose subtree interleaves is no root.
             let node = self.table.node(root);
-            let window = &self.graph.states[v.id as usize].window;
-            if !node.is_contiguous() || !self.table.may_be_root(root) || self.mid_level(window, root) {
+            if !node.is_contiguous() || !self.table.may_be_root(root) {
                 continue;
             }
-            // The last `keep` of the window and the new root.
+            let window = &self.graph.states[v.id as usize].window;
+            let Some(spelled) = self.mid_level(window, &v.suffixes, root) else { continue };
+            // The last `keep` of the window and the new root, with the prefixes their suffixes spell.
             let keep = self.cx.causes.max_len.saturating_sub(1);
-            let mut w = Window::new();
+            let from = (window.len() + 1).saturating_sub(keep);
+            let (mut w, mut suffixes) = (Window::new(), Suffixes::new());
             if keep > 0 {
                 // `from_slice` copies at once, where `extend_from_slice` goes through a generic insert.
-                w = Window::from_slice(&window[(window.len() + 1).saturating_sub(keep)..]);
+                w = Window::from_slice(&window[from..]);
                 w.push(root);
+                suffixes = Suffixes::from_slice(&spelled[from..]);
             }
             let end = node.end;
-            match self.state(end, &w)? {
+            match self.state(end, w)? {
                 (t, false) => self.add(v.id, root, t).map_err(Stop::Overflow)?,
                 (t, true) => {
                     v.waiting = Some(root);
-                    return Ok(Some(self.visit(t, end)));
+                    return Ok(Some(self.visit(t, end, suffixes)));
                 }
             }
         }
@@ -215,12 +221,12 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
         Ok(())
     }
 
-    /// The state at `pos` after `window`, and whether it is new and still to be explored
-    /// (a terminal state is complete at once).
-    fn state(&mut self, pos: u32, window: &[NodeId]) -> Result<(u32, bool), Stop<N::Overflow>> {
-        let hash = state_hash(pos, window);
+    /// The state at `pos` after `window`, and whether it is new and still to be explored (a
+    /// terminal state is complete at once).
+    fn state(&mut self, pos: u32, window: Window) -> Result<(u32, bool), Stop<N::Overflow>> {
+        let hash = state_hash(pos, &window);
         let states = &self.graph.states;
-        let same = |&id: &u32| states[id as usize].pos == pos && *states[id as usize].window == *window;
+        let same = |&id: &u32| states[id as usize].pos == pos && states[id as usize].window == window;
         if let Some(&known) = self.graph.index.find(hash, same) {
             return Ok((known, false));
         }
@@ -233,7 +239,7 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
         let count = if terminal { N::ONE } else { N::ZERO };
         self.graph.states.push(State {
             pos,
-            window: Window::from_slice(window),
+            window,
             edges: 0..0,
             best: OBJECTIVES.map(|o| if terminal { o.identity() } else { 0 }),
         });
@@ -244,35 +250,35 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
     }
 
     /// A new state's exploration.
-    fn visit(&self, id: u32, pos: u32) -> Visit {
-        Visit { id, roots: self.table.starting_at(pos as usize), waiting: None, pending: self.pending.len() }
+    fn visit(&self, id: u32, pos: u32, suffixes: Suffixes) -> Visit {
+        Visit { id, roots: self.table.starting_at(pos as usize), waiting: None, pending: self.pending.len(), suffixes }
     }
 
-    /// Whether appending `root` makes some window of ≤ M roots ending at it have a cause.
-    fn mid_level(&self, window: &[NodeId], root: NodeId) -> bool {
-        let m = self.cx.causes.max_len;
-        for len in 1..=m.min(window.len() + 1) {
-            let start = window.len() + 1 - len;
+    /// Whether appending `root` to `window` (whose suffixes spell `suffixes`) leaves every
+    /// window of ≤ M roots ending at it without a cause; if so, the prefixes that the window's
+    /// suffixes followed by `root` spell, by start, then the one `root` alone spells.
+    fn mid_level(&self, window: &[NodeId], suffixes: &Suffixes, root: NodeId) -> Option<Suffixes> {
+        let causes = self.cx.causes;
+        let name = self.table.node(root).intention.task;
+        // A window that reaches the last observation may be the start of an unfinished
+        // parent's children (`--prefix`): any entry that starts with its names counts.
+        let to_end = self.table.node(root).end == self.graph.n;
+        let mut spelled = Suffixes::with_capacity(window.len() + 1);
+        let from = suffixes.iter().copied().chain([Some(causes.root())]);
+        for (start, prefix) in from.enumerate() {
             // Most windows match no child-name sequence at all: the trie says so without
             // allocating a key.
-            let names = window[start..].iter().chain([&root]).map(|&n| self.table.node(n).intention.task);
-            let mut at = Some(self.cx.causes.root());
-            for name in names {
-                at = at.and_then(|p| self.cx.causes.step(p, name));
-            }
-            // A window that reaches the last observation may be the start of an unfinished
-            // parent's children (`--prefix`): any entry that starts with its names counts.
-            let to_end = self.table.node(root).end == self.graph.n;
-            let causes = self.cx.causes;
+            let at = prefix.and_then(|p| causes.step(p, name));
+            spelled.push(at);
             if at.is_none_or(|p| if to_end { causes.entries_under(p) } else { causes.entries_at(p) }.is_empty()) {
                 continue;
             }
             let mut seq: SmallVec<[NodeId; 8]> = SmallVec::from_slice(&window[start..]);
             seq.push(root);
             if self.table.has_cause(&seq) {
-                return true;
+                return None;
             }
         }
-        false
+        Some(spelled)
     }
 }
