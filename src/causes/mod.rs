@@ -8,7 +8,6 @@ mod interleave;
 
 use indexmap::IndexMap;
 use miette::Diagnostic;
-use rustc_hash::FxHashMap;
 use thiserror::Error;
 
 use crate::ir::{Domain, MethodId, TaskId, TaskTemplate, VarId};
@@ -76,7 +75,9 @@ pub struct Causes {
 
 #[derive(Clone, Debug, Default)]
 struct TrieNode {
-    next: FxHashMap<TaskId, u32>,
+    /// The children, sorted by name: a prefix is followed by few names, and a binary search
+    /// over them is cheaper than hashing one (phase 1 steps once per candidate child).
+    next: Vec<(TaskId, u32)>,
     entries: Vec<u32>,
     /// Entries whose child sequence starts with this prefix (or is it), for unfinished nodes.
     under: Vec<u32>,
@@ -94,7 +95,8 @@ impl Causes {
 
     /// The prefix extended by one more child name, if any entry starts so.
     pub fn step(&self, at: Prefix, child: TaskId) -> Option<Prefix> {
-        self.trie[at.0 as usize].next.get(&child).map(|&n| Prefix(n))
+        let next = &self.trie[at.0 as usize].next;
+        next.binary_search_by_key(&child, |&(name, _)| name).ok().map(|i| Prefix(next[i].1))
     }
 
     /// The entries whose child sequence is exactly this prefix.
@@ -318,12 +320,15 @@ pub fn compile(domain: &Domain) -> Compiled {
     for (key, ids) in &by_children {
         let mut at = 0usize;
         for &c in key.iter() {
-            let next = trie.len() as u32;
-            let n = *trie[at].next.entry(c).or_insert(next);
-            if n == next {
-                trie.push(TrieNode::default());
-            }
-            at = n as usize;
+            at = match trie[at].next.binary_search_by_key(&c, |&(name, _)| name) {
+                Ok(i) => trie[at].next[i].1 as usize,
+                Err(i) => {
+                    let n = trie.len();
+                    trie[at].next.insert(i, (c, n as u32));
+                    trie.push(TrieNode::default());
+                    n
+                }
+            };
             trie[at].under.extend_from_slice(ids);
         }
         trie[at].entries.extend_from_slice(ids);
