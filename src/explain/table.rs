@@ -62,8 +62,9 @@ pub struct Derivation {
 /// A child sequence of a derivation.
 pub type Children = SmallVec<[NodeId; 4]>;
 
-/// Arguments of an intention.
-pub type Args = Box<[Option<Value>]>;
+/// Arguments of an elided child: inline for the usual one or two, since a derivation stores
+/// them for each of its elided children.
+pub type Args = SmallVec<[Option<Value>; 2]>;
 
 /// A parent found for a child sequence.
 #[derive(Clone, Debug, PartialEq, Eq)]

@@ -110,7 +110,7 @@ pub fn derivable(d: &CompiledDomain, table: &Table, tree: &Tree) -> bool {
 /// Whether the empty children of a derivation are those of the tree, in some order (the
 /// planner orders an interleaved node's empty children by when it reduced them, EXPLAIN by
 /// the branch order it matched).
-fn same_empties(args: &[Box<[Option<htnc::ir::Value>]>], entry: &htnc::causes::CauseEntry, empty: &[&Tree]) -> bool {
+fn same_empties(args: &[htnc::explain::table::Args], entry: &htnc::causes::CauseEntry, empty: &[&Tree]) -> bool {
     let mut unused: Vec<Intention> = args
         .iter()
         .zip(entry.elided.iter())
