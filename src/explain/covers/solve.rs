@@ -127,16 +127,18 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
             index: HashTable::with_capacity(4 * n + 1),
             tallies: Tallies::default(),
         };
-        Solver { cx, table, deadline, graph, tallies: Vec::with_capacity(4 * n + 1), pending: Vec::new(), ticks: 0 }
+        let tallies = Vec::with_capacity(4 * n + 1);
+        Solver { cx, table, deadline, graph, tallies, pending: Vec::with_capacity(4 * n), ticks: 0 }
     }
 
     /// Explores every state reachable from the start, depth first, without recursion: a cover
     /// of N single-observation roots is a path N states long.
     fn solve(mut self) -> Result<Graph, Stop<N::Overflow>> {
-        let mut stack = match self.state(0, Window::new())? {
-            (_, false) => Vec::new(),
-            (id, true) => vec![self.visit(id, 0, Suffixes::new())],
-        };
+        // As deep as a cover has roots, so at most one visit per observation and the start.
+        let mut stack = Vec::with_capacity(self.graph.n as usize + 1);
+        if let (id, true) = self.state(0, Window::new())? {
+            stack.push(self.visit(id, 0, Suffixes::new()));
+        }
         while let Some(v) = stack.last_mut() {
             match self.advance(v)? {
                 Some(child) => stack.push(child),
