@@ -269,6 +269,7 @@ pub fn build(cx: &Cx<'_>, budget: Budget, prefix: bool) -> (Table, Option<Interr
         found: Vec::with_capacity(8),
         current: Vec::with_capacity(16),
         chosen: Vec::with_capacity(cx.causes.max_len),
+        complete_to: if prefix { vec![NodeId::MAX; n + 1] } else { Vec::new() },
         ticks: 0,
         j: 0,
         k: 0,
@@ -295,6 +296,10 @@ struct Builder<'a, 'c> {
     current: Vec<NodeId>,
     /// The child sequence being extended.
     chosen: Vec<NodeId>,
+    /// With `prefix`, for each start, where its run of complete nodes ends: its unfinished
+    /// nodes follow them (`NodeId::MAX` while there are none), and are no children of a
+    /// complete node. Empty without `prefix`, as there are no unfinished nodes.
+    complete_to: Vec<NodeId>,
     ticks: u32,
     j: usize,
     k: usize,
@@ -332,6 +337,7 @@ impl Builder<'_, '_> {
                 }
             }
             if self.prefix {
+                self.complete_to[j] = self.table.by_start[j].end;
                 let budget = self.budget;
                 super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, budget)?;
             }
@@ -362,12 +368,13 @@ impl Builder<'_, '_> {
         }
         // The nodes at `p` do not change while span `[j, k)` is built, except at `p == j`, where
         // only nodes ending at `k` are added, and those are skipped.
-        for child in self.table.starting_at(p) {
+        let run = self.table.starting_at(p);
+        let complete = self.complete_to.get(p).map_or(run.end, |&to| run.end.min(to));
+        for child in run.start..complete {
             let node = self.table.node(child);
             let end = node.end as usize;
-            // A single child spanning the whole span is a unary cause, closed over separately;
-            // an unfinished node is no child of a complete one.
-            if end > k || (p == j && end == k) || node.unfinished {
+            // A single child spanning the whole span is a unary cause, closed over separately.
+            if end > k || (p == j && end == k) {
                 continue;
             }
             let Some(next) = cx.causes.step(prefix, node.intention.task) else { continue };
