@@ -14,8 +14,9 @@ use rustc_hash::{FxBuildHasher, FxHashMap};
 
 use crate::ir::Value;
 
-/// A fact's arguments.
-pub type Args = Box<[Value]>;
+/// A fact's arguments, shared: copying a state (EXPLAIN keeps one per observation) or keeping
+/// an effect to undo it copies no arguments.
+pub type Args = std::sync::Arc<[Value]>;
 
 /// For one argument position, the slots that held each value.
 type ByValue = FxHashMap<Value, Vec<u32>>;

@@ -2,6 +2,7 @@
 
 use std::ops::ControlFlow;
 
+use super::facts::Args;
 use super::{Env, EvalError, Evaluator, State, Stop};
 use crate::ir::{Cond, Domain, OperatorId, PredId, Value};
 
@@ -17,13 +18,13 @@ pub struct Effects {
 }
 
 /// Ground atoms by predicate.
-pub type GroundAtoms = Vec<(PredId, Box<[Value]>)>;
+pub type GroundAtoms = Vec<(PredId, Args)>;
 
 /// What `State::apply` changed, to put it back exactly.
 #[derive(Clone, Debug, Default)]
 pub struct Undo {
-    removed: Vec<(PredId, u32, Box<[Value]>)>,
-    added: Vec<(PredId, Box<[Value]>)>,
+    removed: Vec<(PredId, u32, Args)>,
+    added: Vec<(PredId, Args)>,
 }
 
 /// The effects of applying `op` with these head arguments, using the first satisfier of its
@@ -47,9 +48,7 @@ pub fn effects_in(eval: &Evaluator<'_>, op: OperatorId, args: &[Value]) -> Resul
         let ground = |atoms: &[crate::ir::Atom], env: &Env| -> Result<GroundAtoms, EvalError> {
             atoms
                 .iter()
-                .map(|a| {
-                    Ok((a.pred, a.args.iter().map(|t| eval.value(env, t, base)).collect::<Result<Box<[Value]>, _>>()?))
-                })
+                .map(|a| Ok((a.pred, a.args.iter().map(|t| eval.value(env, t, base)).collect::<Result<Args, _>>()?)))
                 .collect()
         };
         let cost = eval.value(env, &op.cost, base).and_then(|c| match c.as_f64() {

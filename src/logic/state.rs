@@ -46,7 +46,7 @@ impl State {
     pub fn from_facts<'f>(domain: &Domain, facts: impl IntoIterator<Item = &'f Fact>) -> State {
         let mut state = State::new(domain);
         for fact in facts {
-            state.insert_fact(domain, fact.pred, fact.args.clone());
+            state.insert_fact(domain, fact.pred, Args::from(&*fact.args));
         }
         state
     }
@@ -122,12 +122,12 @@ impl State {
         let mut out = Vec::new();
         for (i, set) in self.by_pred.iter().enumerate() {
             for args in set {
-                out.push(Fact { pred: domain.predicates[i].name, args: args.clone() });
+                out.push(Fact { pred: domain.predicates[i].name, args: Box::from(&**args) });
             }
         }
         for ((pred, _), set) in &self.other {
             for args in set {
-                out.push(Fact { pred: *pred, args: args.clone() });
+                out.push(Fact { pred: *pred, args: Box::from(&**args) });
             }
         }
         out
