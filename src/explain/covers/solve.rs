@@ -71,6 +71,10 @@ fn state_hash(pos: u32, window: &[NodeId]) -> u64 {
     h.finish()
 }
 
+/// The prefixes a window's suffixes followed by a root spell: made for every root tried, so
+/// inline up to M = 8 (Monroe's M is 6), where a stored window's suffixes stay smaller.
+type Spelled = SmallVec<[Option<crate::causes::Prefix>; 8]>;
+
 /// Why a search stopped before the end.
 enum Stop<O> {
     Interrupted(Interrupted),
@@ -259,13 +263,13 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
     /// Whether appending `root` to `window` (whose suffixes spell `suffixes`) leaves every
     /// window of ≤ M roots ending at it without a cause; if so, the prefixes that the window's
     /// suffixes followed by `root` spell, by start, then the one `root` alone spells.
-    fn mid_level(&self, window: &[NodeId], suffixes: &Suffixes, root: NodeId) -> Option<Suffixes> {
+    fn mid_level(&self, window: &[NodeId], suffixes: &Suffixes, root: NodeId) -> Option<Spelled> {
         let causes = self.cx.causes;
         let name = self.table.node(root).intention.task;
         // A window that reaches the last observation may be the start of an unfinished
         // parent's children (`--prefix`): any entry that starts with its names counts.
         let to_end = self.table.node(root).end == self.graph.n;
-        let mut spelled = Suffixes::with_capacity(window.len() + 1);
+        let mut spelled = Spelled::new();
         let from = suffixes.iter().copied().chain([Some(causes.root())]);
         for (start, prefix) in from.enumerate() {
             // Most windows match no child-name sequence at all: the trie says so without
