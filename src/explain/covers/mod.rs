@@ -12,7 +12,6 @@ use smallvec::SmallVec;
 
 use super::count::Count;
 use super::table::{Node, NodeId, Table};
-use crate::causes::Prefix;
 
 mod solve;
 
@@ -82,10 +81,6 @@ impl Objective {
 
 /// At most M-1 roots, inline for the usual small M.
 type Window = SmallVec<[NodeId; 4]>;
-
-/// For each start in a window, the CAUSES prefix its suffix from there spells, if any entry
-/// starts so.
-type Suffixes = SmallVec<[Option<Prefix>; 4]>;
 
 /// One search state.
 #[derive(Clone, Debug)]

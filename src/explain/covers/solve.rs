@@ -12,7 +12,8 @@ use rustc_hash::FxHasher;
 
 use smallvec::SmallVec;
 
-use super::{Graph, OBJECTIVES, State, Suffixes, Tallies, Tally, Window};
+use super::{Graph, OBJECTIVES, State, Tallies, Tally, Window};
+use crate::causes::Prefix;
 use crate::deadline::Deadline;
 use crate::explain::count::Count;
 use crate::explain::table::{Cx, Interrupted, NodeId, Table};
@@ -71,9 +72,13 @@ fn state_hash(pos: u32, window: &[NodeId]) -> u64 {
     h.finish()
 }
 
+/// For each start in a window, the CAUSES prefix its suffix from there spells, if any entry
+/// starts so (kept by a state's visit, as long as its window).
+type Suffixes = SmallVec<[Option<Prefix>; 4]>;
+
 /// The prefixes a window's suffixes followed by a root spell: made for every root tried, so
 /// inline up to M = 8 (Monroe's M is 6), where a stored window's suffixes stay smaller.
-type Spelled = SmallVec<[Option<crate::causes::Prefix>; 8]>;
+type Spelled = SmallVec<[Option<Prefix>; 8]>;
 
 /// Why a search stopped before the end.
 enum Stop<O> {
