@@ -1,7 +1,8 @@
 #![doc = include_str!("../ARCHITECTURE.md")]
 
-// The pest parser is generated without `std` (it then probes the stack on no rule entry; the
-// scanner bounds nesting before it runs), and its code names `alloc`.
+// The tests' parser generated from the grammar (`syntax::grammar`) is built without pest's `std`
+// feature, and its code names `alloc`.
+#[cfg(test)]
 extern crate alloc;
 
 pub mod builtins;

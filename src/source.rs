@@ -14,15 +14,21 @@ pub fn canonical(text: &str) -> String {
 /// One past the closing quote of the string opening at `start` (the end of the text when it
 /// is never closed). `.htn` strings and JSON strings quote and escape alike (`"`, `\\`).
 pub fn string_end(bytes: &[u8], start: usize) -> usize {
+    string_close(bytes, start).unwrap_or(bytes.len())
+}
+
+/// One past the closing quote of the string opening at `start`, if it is closed: a `\\` at
+/// the very end escapes nothing, so the string is not.
+pub fn string_close(bytes: &[u8], start: usize) -> Option<usize> {
     let mut i = start + 1;
     while i < bytes.len() {
         match bytes[i] {
             b'\\' => i += 2,
-            b'"' => return i + 1,
+            b'"' => return Some(i + 1),
             _ => i += 1,
         }
     }
-    bytes.len()
+    None
 }
 
 /// One past the JSON number or literal (`true`, `false`, `null`) starting at `start`: the next

@@ -1,4 +1,4 @@
-//! The syntax stage: text → s-expressions (pest) → AST with spans. HDDL files are read into
+//! The syntax stage: text → s-expressions (as `grammar/htn.pest` reads them) → AST with spans. HDDL files are read into
 //! the same AST by a reader of their own (`hddl`).
 //!
 //! This module knows nothing about hooks, tasks or backends; it only reads forms. It reports
@@ -8,6 +8,8 @@ pub mod ast;
 mod error;
 pub mod format;
 mod forms;
+#[cfg(test)]
+mod grammar;
 mod hddl;
 mod scan;
 mod sexp;

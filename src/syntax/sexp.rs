@@ -1,15 +1,8 @@
-//! The pest parser and the s-expression tree it produces, with spans.
-
-use pest::Parser as _;
-use pest_derive::Parser;
+//! The reader of `.htn` text and the s-expression tree it produces, with spans.
 
 use super::error::SyntaxError;
-use super::scan::{MAX_NESTING, Scan, number_shape, scan};
-use crate::source::{Span, canonical};
-
-#[derive(Parser)]
-#[grammar = "../grammar/htn.pest"]
-struct HtnParser;
+use super::scan::{MAX_NESTING, Scan, comment_end, is_delimiter, number_shape, scan};
+use crate::source::{Span, canonical, string_close};
 
 /// One s-expression with its span.
 #[derive(Clone, Debug, PartialEq)]
@@ -80,81 +73,90 @@ pub fn parse_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
             &text[..at]
         }
     };
-    let pairs = match HtnParser::parse(Rule::file, text) {
-        Ok(pairs) => pairs,
-        Err(err) => {
-            // The grammar accepts every input (the fuzz targets check it), so this is a bug
-            // in it: say so, at the place pest names.
-            let (start, end) = match err.location {
-                pest::error::InputLocation::Pos(p) => (p, p),
-                pest::error::InputLocation::Span((s, e)) => (s, e),
-            };
-            errors.push(SyntaxError::Unexpected {
-                expected: "text the grammar accepts".to_string(),
-                found: err.variant.message().into_owned(),
-                span: Span::new(start, end),
-                help: Some("the reader should accept any text; please report this input as a bug".to_string()),
-            });
-            return Vec::new();
-        }
-    };
-    let mut out = Vec::new();
-    for pair in pairs.flatten().take(1).flat_map(|file| file.into_inner()) {
-        if let Some(sexp) = convert(pair, errors) {
-            out.push(sexp);
-        }
-    }
-    out
+    read(text, errors)
 }
 
-fn convert(pair: pest::iterators::Pair<'_, Rule>, errors: &mut Vec<SyntaxError>) -> Option<Sexp> {
-    let s = pair.as_span();
-    let span = Span::new(s.start(), s.end());
-    let kind = match pair.as_rule() {
-        Rule::list => {
-            let mut items = Vec::new();
-            for inner in pair.into_inner() {
-                if inner.as_rule() == Rule::close {
-                    if inner.as_str().is_empty() {
-                        errors.push(SyntaxError::UnclosedList {
-                            span: Span::new(span.start as usize, span.start as usize + 1),
-                        });
+/// Reads the text as `grammar/htn.pest` does, in one pass with a stack of open lists instead of
+/// pest's recursive rules: compiling Monroe spent 45% of its instructions in pest's
+/// bookkeeping. `syntax::grammar`'s tests hold the two to the same trees and errors.
+fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
+    let bytes = text.as_bytes();
+    let mut top = Vec::new();
+    // Each open list: where its `(` is and the items read so far.
+    let mut open: Vec<(usize, Vec<Sexp>)> = Vec::new();
+    let mut i = 0;
+    while i < bytes.len() {
+        let start = i;
+        let sexp = match bytes[i] {
+            b' ' | b'\t' | b'\n' | b'\r' => {
+                i += 1;
+                continue;
+            }
+            b';' => {
+                i = bytes[i..].iter().position(|&b| b == b'\n').map_or(bytes.len(), |n| i + n);
+                continue;
+            }
+            b'#' if bytes.get(i + 1) == Some(&b'|') => {
+                match comment_end(bytes, i, usize::MAX) {
+                    Ok(end) => i = end,
+                    Err(_) => {
+                        errors.push(SyntaxError::UnterminatedComment { span: Span::new(i, i + 2) });
+                        i = bytes.len();
                     }
-                } else if let Some(sexp) = convert(inner, errors) {
-                    items.push(sexp);
+                }
+                continue;
+            }
+            b'(' => {
+                open.push((i, Vec::new()));
+                i += 1;
+                continue;
+            }
+            b')' => {
+                i += 1;
+                let Some((at, items)) = open.pop() else {
+                    errors.push(SyntaxError::StrayClose { span: Span::new(start, i) });
+                    continue;
+                };
+                Sexp { kind: SexpKind::List(items), span: Span::new(at, i) }
+            }
+            b'"' => {
+                let Some(end) = string_close(bytes, i) else {
+                    errors.push(SyntaxError::UnterminatedString { span: Span::new(i, i + 1) });
+                    i = bytes.len();
+                    continue;
+                };
+                i = end;
+                Sexp {
+                    kind: SexpKind::String(canonical(&unescape(&text[start + 1..end - 1]))),
+                    span: Span::new(start, end),
                 }
             }
-            SexpKind::List(items)
-        }
-        Rule::atom => atom(pair.as_str(), span, errors)?,
-        Rule::string => {
-            let raw = pair.into_inner().next().map_or("", |p| p.as_str());
-            SexpKind::String(canonical(&unescape(raw)))
-        }
-        Rule::stray_close => {
-            errors.push(SyntaxError::StrayClose { span });
-            return None;
-        }
-        Rule::unterminated_string => {
-            errors.push(SyntaxError::UnterminatedString {
-                span: Span::new(span.start as usize, span.start as usize + 1),
-            });
-            return None;
-        }
-        Rule::unterminated_comment => {
-            errors.push(SyntaxError::UnterminatedComment {
-                span: Span::new(span.start as usize, span.start as usize + 2),
-            });
-            return None;
-        }
-        _ => return None,
-    };
-    Some(Sexp { kind, span })
+            // The byte order mark is whitespace between tokens, though not a delimiter.
+            0xEF if text[i..].starts_with('\u{feff}') => {
+                i += '\u{feff}'.len_utf8();
+                continue;
+            }
+            _ => {
+                i = bytes[i..].iter().position(|&b| is_delimiter(b)).map_or(bytes.len(), |n| i + n);
+                let span = Span::new(start, i);
+                let Some(kind) = atom(&text[start..i], span, errors) else { continue };
+                Sexp { kind, span }
+            }
+        };
+        open.last_mut().map_or(&mut top, |(_, items)| items).push(sexp);
+    }
+    // A list still open at the end runs to it, innermost first, as the grammar's `close = &EOI`.
+    while let Some((at, items)) = open.pop() {
+        errors.push(SyntaxError::UnclosedList { span: Span::new(at, at + 1) });
+        let sexp = Sexp { kind: SexpKind::List(items), span: Span::new(at, bytes.len()) };
+        open.last_mut().map_or(&mut top, |(_, items)| items).push(sexp);
+    }
+    top
 }
 
 /// What an atom of the grammar is: a number if all of it is one, a variable if it starts with
 /// `?`, else a symbol.
-fn atom(text: &str, span: Span, errors: &mut Vec<SyntaxError>) -> Option<SexpKind> {
+pub(super) fn atom(text: &str, span: Span, errors: &mut Vec<SyntaxError>) -> Option<SexpKind> {
     if let Some(name) = text.strip_prefix('?') {
         if name.is_empty() {
             errors.push(SyntaxError::EmptyVariable { span });
@@ -180,7 +182,7 @@ fn atom(text: &str, span: Span, errors: &mut Vec<SyntaxError>) -> Option<SexpKin
     }
 }
 
-fn unescape(raw: &str) -> String {
+pub(super) fn unescape(raw: &str) -> String {
     let mut out = String::with_capacity(raw.len());
     let mut chars = raw.chars();
     while let Some(c) = chars.next() {
