@@ -116,6 +116,15 @@ fn comments_stay_on_their_lines_and_one_blank_line_is_kept() {
 }
 
 #[test]
+fn a_symbol_may_start_with_a_space_the_grammar_does_not_skip() {
+    // A no-break space, a vertical tab or an em space is a symbol character to the grammar.
+    let text = "(defdomain d ((:operator (!a \u{a0}x \u{0b}y \u{2003}z) () () ())))";
+    let formatted = format(text);
+    assert_same_meaning("nbsp.htn", text, &formatted);
+    assert!(formatted.contains("(!a \u{a0}x \u{0b}y \u{2003}z)"), "{formatted}");
+}
+
+#[test]
 fn a_file_that_does_not_read_is_left_alone_with_its_errors() {
     let dir = common::scratch("fmt");
     let broken = dir.join("broken.htn");

@@ -30,7 +30,7 @@ pub enum Scan {
 }
 
 /// Whitespace as the grammar skips it; `\u{feff}` too, though it does not end a symbol.
-fn is_space(c: char) -> bool {
+pub(super) fn is_space(c: char) -> bool {
     matches!(c, ' ' | '\t' | '\r' | '\n' | '\u{feff}')
 }
 

@@ -3,7 +3,7 @@
 //! the exact text of every token, and it never fails: an unterminated string or block comment
 //! runs to the end of the text.
 
-use super::scan::{comment_end, is_delimiter, number_shape, string_end};
+use super::scan::{comment_end, is_delimiter, is_space, number_shape, string_end};
 use crate::source::Span;
 
 /// What a token is.
@@ -61,7 +61,9 @@ pub fn tokens(text: &str) -> Vec<Token> {
             }
             _ => {
                 let c = text[i..].chars().next().unwrap_or(' ');
-                if c.is_whitespace() || c == '\u{feff}' {
+                // Only the grammar's whitespace: a no-break space or a vertical tab starts a
+                // symbol, and skipping it would drop it from the formatted text.
+                if is_space(c) {
                     i += c.len_utf8();
                     continue;
                 }
@@ -122,5 +124,19 @@ mod tests {
         assert_eq!(kinds("(a \"b c")[2], (TokenKind::String, "\"b c"));
         assert_eq!(kinds("a #| b #| |#")[1], (TokenKind::BlockComment, "#| b #| |#"));
         assert_eq!(kinds("a#|b"), [(TokenKind::Symbol, "a#|b")]);
+    }
+
+    #[test]
+    fn only_the_grammars_whitespace_separates_tokens() {
+        let text = "\u{feff}(\u{a0}x \u{0b}y\u{2003}z)";
+        assert_eq!(
+            kinds(text),
+            [
+                (TokenKind::Open, "("),
+                (TokenKind::Symbol, "\u{a0}x"),
+                (TokenKind::Symbol, "\u{0b}y\u{2003}z"),
+                (TokenKind::Close, ")")
+            ]
+        );
     }
 }
