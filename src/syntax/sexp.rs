@@ -81,9 +81,12 @@ pub fn parse_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
 /// bookkeeping. `syntax::grammar`'s tests hold the two to the same trees and errors.
 fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
     let bytes = text.as_bytes();
+    // The items of every open list, outermost first, on one stack: a list's items move into a
+    // vector of their exact length when it closes, instead of each list growing its own.
+    let mut items: Vec<Sexp> = Vec::new();
+    // Each open list: where its `(` is and where its items start on the stack.
+    let mut open: Vec<(usize, usize)> = Vec::new();
     let mut top = Vec::new();
-    // Each open list: where its `(` is and the items read so far.
-    let mut open: Vec<(usize, Vec<Sexp>)> = Vec::new();
     let mut i = 0;
     while i < bytes.len() {
         let start = i;
@@ -107,17 +110,17 @@ fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
                 continue;
             }
             b'(' => {
-                open.push((i, Vec::new()));
+                open.push((i, items.len()));
                 i += 1;
                 continue;
             }
             b')' => {
                 i += 1;
-                let Some((at, items)) = open.pop() else {
+                let Some((at, first)) = open.pop() else {
                     errors.push(SyntaxError::StrayClose { span: Span::new(start, i) });
                     continue;
                 };
-                Sexp { kind: SexpKind::List(items), span: Span::new(at, i) }
+                Sexp { kind: SexpKind::List(items.split_off(first)), span: Span::new(at, i) }
             }
             b'"' => {
                 let Some(end) = string_close(bytes, i) else {
@@ -143,13 +146,13 @@ fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
                 Sexp { kind, span }
             }
         };
-        open.last_mut().map_or(&mut top, |(_, items)| items).push(sexp);
+        if open.is_empty() { top.push(sexp) } else { items.push(sexp) }
     }
     // A list still open at the end runs to it, innermost first, as the grammar's `close = &EOI`.
-    while let Some((at, items)) = open.pop() {
+    while let Some((at, first)) = open.pop() {
         errors.push(SyntaxError::UnclosedList { span: Span::new(at, at + 1) });
-        let sexp = Sexp { kind: SexpKind::List(items), span: Span::new(at, bytes.len()) };
-        open.last_mut().map_or(&mut top, |(_, items)| items).push(sexp);
+        let sexp = Sexp { kind: SexpKind::List(items.split_off(first)), span: Span::new(at, bytes.len()) };
+        if open.is_empty() { top.push(sexp) } else { items.push(sexp) }
     }
     top
 }
