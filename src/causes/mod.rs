@@ -6,6 +6,8 @@
 mod analysis;
 mod interleave;
 
+use std::sync::OnceLock;
+
 use indexmap::IndexMap;
 use miette::Diagnostic;
 use thiserror::Error;
@@ -68,9 +70,12 @@ pub struct Causes {
     pub params: Vec<Vec<BranchParams>>,
     /// Per task, per parameter: may EXPLAIN leave it unknown?
     pub may_be_unknown: Vec<Vec<bool>>,
-    /// What EXPLAIN needs to let subtrees interleave; `None` for a totally ordered domain,
-    /// where no covering tree can interleave.
-    pub interleaving: Option<Interleaving>,
+    /// Per entry, which subtasks of its branch its children are: what the interleaving index
+    /// is built from.
+    subtasks: Vec<interleave::EntrySubtasks>,
+    /// The interleaving index, built on first use: only EXPLAIN on a partially ordered domain
+    /// reads it, and building it was 13% of checking Monroe.
+    interleaving: OnceLock<Option<Interleaving>>,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -88,6 +93,12 @@ struct TrieNode {
 pub struct Prefix(u32);
 
 impl Causes {
+    /// What EXPLAIN needs to let subtrees interleave, for the domain the table was compiled
+    /// from; `None` for a totally ordered domain, where no covering tree can interleave.
+    pub fn interleaving(&self, domain: &Domain) -> Option<&Interleaving> {
+        self.interleaving.get_or_init(|| Interleaving::build(domain, &self.entries, &self.subtasks)).as_ref()
+    }
+
     /// The empty prefix.
     pub fn root(&self) -> Prefix {
         Prefix(0)
@@ -334,9 +345,18 @@ pub fn compile(domain: &Domain) -> Compiled {
         trie[at].entries.extend_from_slice(ids);
     }
     let max_len = by_children.keys().map(|k| k.len()).max().unwrap_or(0);
-    let interleaving = Interleaving::build(domain, &entries, &subtasks);
     Compiled {
-        causes: Causes { entries, by_children, trie, nullable, max_len, params, may_be_unknown, interleaving },
+        causes: Causes {
+            entries,
+            by_children,
+            trie,
+            nullable,
+            max_len,
+            params,
+            may_be_unknown,
+            subtasks,
+            interleaving: OnceLock::new(),
+        },
         diagnostics,
     }
 }

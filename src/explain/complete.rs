@@ -16,7 +16,7 @@ use smallvec::SmallVec;
 
 use super::observations::Observations;
 use super::table::{Derivation, NodeId, Table};
-use crate::causes::{CauseEntry, Causes};
+use crate::causes::{CauseEntry, Causes, Interleaving};
 use crate::deadline::Deadline;
 use crate::ir::{Domain, GroundTask, TaskKind, TaskTemplate, Term, Value};
 use crate::logic::{Env, EvalError, Evaluator, Flow, State, Stop, effects_in};
@@ -69,7 +69,7 @@ pub fn complete(
     let mut state = last.clone();
     let mut found = None;
     let mut error = None;
-    let cx = Spine { causes, table, obs };
+    let cx = Spine { causes, interleaving: causes.interleaving(domain), table, obs };
     partial_trees(table, &mut Vec::new(), &mut vec![(node, None)], &mut |levels| {
         match search.spine(&cx, &mut state, levels) {
             Ok(true) => found = Some(search.actions.clone()),
@@ -91,6 +91,7 @@ pub fn complete(
 /// What partial trees are read from.
 struct Spine<'d> {
     causes: &'d Causes,
+    interleaving: Option<&'d Interleaving>,
     table: &'d Table,
     obs: &'d Observations,
 }
@@ -101,7 +102,7 @@ impl Spine<'_> {
     /// any of those just before that as well.
     fn reductions(&self, level: &Level<'_>) -> SmallVec<[usize; 4]> {
         let node = self.table.node(level.0);
-        match &self.causes.interleaving {
+        match self.interleaving {
             Some(po) => super::interleave::reduction_points(po, self.obs, node.intention.task, node.start as usize),
             None => SmallVec::from_slice(&[node.start as usize]),
         }

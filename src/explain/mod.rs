@@ -230,7 +230,7 @@ pub fn explain_with(
     };
     let budget = table::Budget { deadline, max_nodes: options.max_nodes };
     // A totally ordered domain has no interleaved covering tree: its table is built by spans.
-    let (table, why) = match &causes.interleaving {
+    let (table, why) = match causes.interleaving(domain) {
         Some(po) => interleave::build(&cx, po, budget, options.max_interleave, options.prefix),
         None => table::build(&cx, budget, options.prefix),
     };
