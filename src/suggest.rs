@@ -1,22 +1,24 @@
 //! "Did you mean …?" suggestions for misspelt names.
 
+use smallvec::SmallVec;
+
 /// The candidate closest to `name`, if it is close enough to be a plausible typo: a few
 /// insertions, deletions, substitutions or swaps, fewer for short names.
 pub fn closest<S: AsRef<str>>(name: &str, candidates: impl IntoIterator<Item = S>) -> Option<S> {
-    let len = name.chars().count();
+    let letters = Letters::of(name);
+    let len = letters.0.len();
     let allowed = match len {
         0..=4 => 1,
         5..=8 => 2,
         _ => 3,
     };
-    let letters = Letters::of(name);
     let mut best: Option<(usize, S)> = None;
     for candidate in candidates {
         // Each edit changes the length by at most one, and the letters by at most one each
         // way: a candidate further off than `allowed` in either cannot be close, and costs no
         // distance computation (which allocates).
         if candidate.as_ref().chars().count().abs_diff(len) > allowed
-            || letters.as_ref().zip(Letters::of(candidate.as_ref())).is_some_and(|(a, b)| a.apart(&b) > allowed)
+            || letters.apart(&Letters::of(candidate.as_ref())) > allowed
         {
             continue;
         }
@@ -28,29 +30,34 @@ pub fn closest<S: AsRef<str>>(name: &str, candidates: impl IntoIterator<Item = S
     best.map(|(_, c)| c)
 }
 
-/// How often each ASCII character occurs in a name (`None` for a name with other characters).
-struct Letters([u8; 128]);
+/// A name's characters, sorted: a multiset that two names are compared by in one merge.
+struct Letters(SmallVec<[char; 24]>);
 
 impl Letters {
-    fn of(name: &str) -> Option<Letters> {
-        let mut counts = [0u8; 128];
-        for b in name.bytes() {
-            let slot = counts.get_mut(usize::from(b))?;
-            *slot = slot.saturating_add(1);
-        }
-        Some(Letters(counts))
+    fn of(name: &str) -> Letters {
+        let mut chars: SmallVec<[char; 24]> = name.chars().collect();
+        chars.sort_unstable();
+        Letters(chars)
     }
 
     /// A lower bound on the edit distance between the two names: the larger of the number of
     /// characters one has beyond the other's. (A swap changes neither; any other edit adds to
     /// at most one side of each.)
     fn apart(&self, other: &Letters) -> usize {
-        let (mut more, mut fewer) = (0usize, 0usize);
-        for (a, b) in self.0.iter().zip(other.0.iter()) {
-            more += usize::from(a.saturating_sub(*b));
-            fewer += usize::from(b.saturating_sub(*a));
+        let (a, b) = (&self.0, &other.0);
+        let (mut i, mut j, mut common) = (0, 0, 0);
+        while i < a.len() && j < b.len() {
+            match a[i].cmp(&b[j]) {
+                std::cmp::Ordering::Less => i += 1,
+                std::cmp::Ordering::Greater => j += 1,
+                std::cmp::Ordering::Equal => {
+                    common += 1;
+                    i += 1;
+                    j += 1;
+                }
+            }
         }
-        more.max(fewer)
+        (a.len() - common).max(b.len() - common)
     }
 }
 
