@@ -1,14 +1,24 @@
 //! Source files and byte spans into them.
 
+use std::borrow::Cow;
 use std::sync::Arc;
 
 /// The canonical form of a symbol: SHOP reads symbols case-insensitively, so htnc folds them
 /// to lower case (Unicode lower-casing) where text enters (files, JSON, registered hook names),
 /// and nothing later compares case.
 pub fn canonical(text: &str) -> String {
+    canonical_cow(text).into_owned()
+}
+
+/// The canonical form, borrowed when the text is in it already.
+pub fn canonical_cow(text: &str) -> Cow<'_, str> {
     // Most names are lower-case ASCII already, and copying them is far cheaper than Unicode
     // lower-casing, which goes character by character.
-    if text.bytes().all(|b| b.is_ascii() && !b.is_ascii_uppercase()) { text.to_owned() } else { text.to_lowercase() }
+    if text.bytes().all(|b| b.is_ascii() && !b.is_ascii_uppercase()) {
+        Cow::Borrowed(text)
+    } else {
+        Cow::Owned(text.to_lowercase())
+    }
 }
 
 /// One past the closing quote of the string opening at `start` (the end of the text when it

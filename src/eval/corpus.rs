@@ -8,7 +8,6 @@ use thiserror::Error;
 use crate::explain::{ObservationError, Observations};
 use crate::ir::{Domain, Fact, Symbol, Value};
 use crate::json::JsonPath;
-use crate::source::canonical;
 use crate::tree::Intention;
 
 /// One session of a corpus.
@@ -121,7 +120,7 @@ fn task(json: &serde_json::Value, at: &JsonPath) -> Result<(Symbol, Box<[Value]>
         .enumerate()
         .map(|(i, a)| Value::from_json(a).map_err(|e| (at.index(i + 1), e.to_string())))
         .collect::<Result<_, _>>()?;
-    Ok((Symbol::intern(&canonical(name)), args))
+    Ok((Symbol::intern_canonical(name), args))
 }
 
 fn facts(json: &serde_json::Value, at: &JsonPath) -> Result<Vec<Fact>, Wrong> {

@@ -40,11 +40,12 @@ fn state_facts(state: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &Json
     };
     let mut facts = Vec::with_capacity(objects.len() + 2);
     let mut ok = true;
+    let type_pred = Symbol::intern("type");
     for (id, ty) in objects {
         match ty.as_str() {
             Some(ty) => facts.push(Fact {
-                pred: Symbol::intern("type"),
-                args: Box::new([Value::sym(&canonical(id)), Value::sym(&canonical(ty))]),
+                pred: type_pred,
+                args: Box::new([Value::Sym(Symbol::intern_canonical(id)), Value::Sym(Symbol::intern_canonical(ty))]),
             }),
             None => ok = shapes.expect::<()>(&at.key("objects").key(id), "a type name (a string)").is_some(),
         }
@@ -57,7 +58,7 @@ fn state_facts(state: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &Json
         match held.as_str() {
             Some(held) => facts.push(Fact {
                 pred: Symbol::intern("gripping"),
-                args: Box::new([Value::Float(arm as f64 + 1.0), Value::sym(&canonical(held))]),
+                args: Box::new([Value::Float(arm as f64 + 1.0), Value::Sym(Symbol::intern_canonical(held))]),
             }),
             None => ok = shapes.expect::<()>(&at.key("gripping").index(arm), "an object id or \"nothing\"").is_some(),
         }

@@ -100,7 +100,7 @@ pub struct Relation {
 impl Relation {
     /// A relation of these values.
     pub fn new(pred: &str, args: Vec<Value>) -> Relation {
-        Relation { pred: Symbol::intern(&canonical(pred)), args }
+        Relation { pred: Symbol::intern_canonical(pred), args }
     }
 }
 
@@ -256,11 +256,11 @@ impl Scene {
     /// the relations.
     pub fn facts(&self, profile: &Profile) -> Vec<Fact> {
         let names = &profile.facts;
-        let fact = |pred: &str, args: Vec<Value>| Fact { pred: Symbol::intern(&canonical(pred)), args: args.into() };
+        let fact = |pred: &str, args: Vec<Value>| Fact { pred: Symbol::intern_canonical(pred), args: args.into() };
         let mut facts = Vec::new();
         for o in &self.objects {
             let id = Value::sym(&o.id);
-            facts.push(fact(&names.kind, vec![id.clone(), Value::sym(&canonical(&o.kind))]));
+            facts.push(fact(&names.kind, vec![id.clone(), Value::Sym(Symbol::intern_canonical(&o.kind))]));
             match (&o.part_of, &o.on, &o.pose) {
                 (Some(w), _, _) => facts.push(fact(&names.part_of, vec![id.clone(), Value::sym(w)])),
                 (None, Some(p), Some(pose)) => {
@@ -273,7 +273,7 @@ impl Scene {
             for (k, v) in &o.attributes {
                 facts.push(fact(
                     &names.attribute,
-                    vec![id.clone(), Value::sym(&canonical(k)), Value::sym(&canonical(v))],
+                    vec![id.clone(), Value::Sym(Symbol::intern_canonical(k)), Value::Sym(Symbol::intern_canonical(v))],
                 ));
             }
         }
@@ -305,7 +305,7 @@ impl Scene {
 /// The world pose of every object with a pose chain to a root in `facts`, whose `at` facts
 /// (`(AT OBJECT PLACE R t)`, `at` naming the predicate) say where objects rest.
 pub fn world_poses(facts: &[Fact], at: &str) -> HashMap<Symbol, Isometry3<f64>> {
-    let at = Symbol::intern(&canonical(at));
+    let at = Symbol::intern_canonical(at);
     let mut rests: HashMap<Symbol, (Symbol, Isometry3<f64>)> = HashMap::new();
     for f in facts.iter().filter(|f| f.pred == at && f.args.len() == 4) {
         if let (Value::Sym(o), Value::Sym(p), Some(pose)) =

@@ -127,6 +127,11 @@ impl fmt::Debug for SymbolName {
 }
 
 impl Symbol {
+    /// Interns the canonical form of a name as written (in a file, in JSON).
+    pub fn intern_canonical(written: &str) -> Symbol {
+        Symbol::intern(&crate::source::canonical_cow(written))
+    }
+
     /// Interns a name that is already canonical.
     pub fn intern(name: &str) -> Symbol {
         if let Some(i) = TABLE.read().unwrap_or_else(|e| e.into_inner()).get_index_of(name) {

@@ -187,7 +187,7 @@ impl Value {
     /// numbers, arrays become lists.
     pub fn from_json(json: &serde_json::Value) -> Result<Value, JsonValueError> {
         Ok(match json {
-            serde_json::Value::String(s) => Value::sym(&crate::source::canonical(s)),
+            serde_json::Value::String(s) => Value::Sym(Symbol::intern_canonical(s)),
             serde_json::Value::Number(n) => match n.as_i64() {
                 Some(i) if !n.is_f64() => Value::Int(i),
                 _ => Value::Float(n.as_f64().ok_or(JsonValueError::Unsupported("this number"))?),

@@ -216,9 +216,9 @@ impl<'a> Resolver<'a> {
             {
                 return Ok(Value::Float(f));
             }
-            return Ok(Value::sym(&canonical(written)));
+            return Ok(Value::Sym(Symbol::intern_canonical(written)));
         }
-        let v = Value::sym(&canonical(written));
+        let v = Value::Sym(Symbol::intern_canonical(written));
         let Value::Sym(s) = v else { unreachable!("a symbol") };
         if !self.objects.contains(&s) {
             return Err(format!("`{written}` is not an object of the problem or a constant of the domain"));

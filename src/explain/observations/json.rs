@@ -5,7 +5,6 @@
 use super::{Action, ObservationError, Observations, replay, with_states};
 use crate::ir::{Domain, Fact, Symbol, Value};
 use crate::json::{JsonPath, Locator};
-use crate::source::canonical;
 
 const SCHEMA_HELP: &str = "observations are {\"init\": [FACT…], \"actions\": [[NAME, ARG…], …]} or {\"steps\": [{\"state\": [FACT…], \"action\": [NAME, ARG…]}, …]}; a FACT is [PREDICATE, ARG…]";
 
@@ -55,7 +54,7 @@ impl<'a, 'l> Shapes<'a, 'l> {
     ) -> Option<(Symbol, Box<[Value]>)> {
         let Some(items) = json.as_array() else { return self.expect(at, "an array [NAME, ARG…]") };
         let name = match items.first().and_then(|n| n.as_str()) {
-            Some(n) => Symbol::intern(&canonical(n)),
+            Some(n) => Symbol::intern_canonical(n),
             None => return self.expect(&at.index(0), "a name (a string)"),
         };
         Some((name, self.values_with(&items[1..], at, 1, value)?))
