@@ -99,7 +99,8 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
         for d in &file.domains {
             if let Some(&(_, first)) = defined.iter().find(|(name, _)| *name == d.name.text) {
                 let first_file = sources[first].name.clone();
-                let e = check::CheckError::DuplicateDomain { name: d.name.text.clone(), span: d.name.span, first_file };
+                let e =
+                    check::CheckError::DuplicateDomain { name: d.name.text.to_string(), span: d.name.span, first_file };
                 diagnostics.push((i, e.into()));
                 continue;
             }
@@ -140,7 +141,7 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
         // domain given, an HDDL problem is checked against it, with a warning.
         if di.is_none() && p.language == Language::Hddl && known.len() == 1 && domains.len() == 1 {
             let domain = domains[0].domain.name.to_string();
-            let (problem, named) = (p.name.text.clone(), p.domain.text.clone());
+            let (problem, named) = (p.name.text.to_string(), p.domain.text.to_string());
             diagnostics
                 .push((i, check::CheckError::ProblemDomainName { problem, named, domain, span: p.domain.span }.into()));
             di = Some(0);
@@ -155,8 +156,8 @@ pub fn load(sources: Vec<Source>, hooks: &Hooks) -> Loaded {
                 diagnostics.push((
                     i,
                     check::CheckError::UnknownDomain {
-                        problem: p.name.text.clone(),
-                        name: p.domain.text.clone(),
+                        problem: p.name.text.to_string(),
+                        name: p.domain.text.to_string(),
                         span: p.domain.span,
                         help,
                     }
@@ -186,7 +187,7 @@ pub fn load_problems(domain: &CompiledDomain, source: &Source, hooks: &Hooks) ->
     let name = domain.domain.name.as_str();
     for p in &parsed.file.problems {
         if *p.domain.text != *name {
-            let (problem, named, span) = (p.name.text.clone(), p.domain.text.clone(), p.domain.span);
+            let (problem, named, span) = (p.name.text.to_string(), p.domain.text.to_string(), p.domain.span);
             if p.language != Language::Hddl {
                 let help = format!("this domain is `{name}`: name it in the problem");
                 diagnostics.push(check::CheckError::UnknownDomain { problem, name: named, span, help }.into());

@@ -19,12 +19,12 @@ impl Lowerer<'_> {
                 Some(s) => format!("did you mean `{s}`?"),
                 None => "register it with `Hooks::test` or `Hooks::function` before compiling; `htnc hooks` lists the built-in ones".to_string(),
             };
-            self.errors.push(CheckError::UnknownHook { name: name.text.clone(), span: name.span, help });
+            self.errors.push(CheckError::UnknownHook { name: name.text.to_string(), span: name.span, help });
             return None;
         };
         if !hook.arity.accepts(nargs) {
             self.errors.push(CheckError::HookArity {
-                name: name.text.clone(),
+                name: name.text.to_string(),
                 expected: hook.arity.to_string(),
                 found: nargs,
                 span,
@@ -53,7 +53,7 @@ impl Lowerer<'_> {
                     && !scope.is_bound(v)
                 {
                     self.errors.push(CheckError::UnboundVariable {
-                            name: n.text.clone(),
+                            name: n.text.to_string(),
                             span: n.span,
                             context: context.to_string(),
                             help: format!("bind `?{}` in the precondition, e.g. with a literal `(PREDICATE ?{} …)` or `(assign ?{} …)`", n.text, n.text, n.text),
@@ -122,7 +122,7 @@ impl Lowerer<'_> {
                 let mark = scope.visible.len();
                 for (i, v) in vars.iter().enumerate() {
                     if vars[..i].iter().any(|w| w.text == v.text) {
-                        self.errors.push(CheckError::DuplicateVariable { name: v.text.clone(), span: v.span });
+                        self.errors.push(CheckError::DuplicateVariable { name: v.text.to_string(), span: v.span });
                     }
                     scope.fresh(Symbol::intern(&v.text), v.span);
                 }

@@ -19,7 +19,7 @@ use crate::syntax::ast;
 pub fn lower(domain: &ast::Domain, hooks: &Hooks, facts: Option<&[(Symbol, usize)]>) -> Checked {
     let mut cx = Lowerer::new(hooks, domain.language);
     if domain.written_items == 0 {
-        cx.errors.push(CheckError::EmptyDomain { name: domain.name.text.clone(), span: domain.span });
+        cx.errors.push(CheckError::EmptyDomain { name: domain.name.text.to_string(), span: domain.span });
     }
     cx.declare_tasks(domain);
     cx.declare_predicates(&domain.declarations);
@@ -99,7 +99,7 @@ pub(super) fn unknown_task<S: AsRef<str>>(name: &ast::Name, known: impl IntoIter
         None if name.text.starts_with('!') => format!("define it with `(:operator ({} …) PRE DELETE ADD)`", name.text),
         None => format!("define it with `(:method ({} …) PRE SUBTASKS)`", name.text),
     };
-    CheckError::UnknownTask { name: name.text.clone(), span: name.span, help }
+    CheckError::UnknownTask { name: name.text.to_string(), span: name.span, help }
 }
 
 pub(super) struct Lowerer<'a> {
@@ -242,15 +242,15 @@ impl<'a> Lowerer<'a> {
         for (head, is_operator) in declared.chain(items) {
             let name = Symbol::intern(&head.name.text);
             if is_operator && !hddl && !name.is_primitive() {
-                self.errors.push(CheckError::OperatorName { name: head.name.text.clone(), span: head.name.span });
+                self.errors.push(CheckError::OperatorName { name: head.name.text.to_string(), span: head.name.span });
             }
             if !is_operator && !hddl && name.is_primitive() {
-                self.errors.push(CheckError::MethodName { name: head.name.text.clone(), span: head.name.span });
+                self.errors.push(CheckError::MethodName { name: head.name.text.to_string(), span: head.name.span });
             }
             if is_operator {
                 if let Some(&first) = operator_at.get(&name) {
                     self.errors.push(CheckError::DuplicateOperator {
-                        name: head.name.text.clone(),
+                        name: head.name.text.to_string(),
                         span: head.name.span,
                         first,
                     });
@@ -263,13 +263,13 @@ impl<'a> Lowerer<'a> {
                     let task = &self.tasks[id.index()];
                     if hddl && is_operator != matches!(task.kind, TaskKind::Primitive(_)) {
                         self.errors.push(CheckError::TaskKindClash {
-                            name: head.name.text.clone(),
+                            name: head.name.text.to_string(),
                             span: head.name.span,
                             first: task.span,
                         });
                     } else if task.arity != head.args.len() {
                         self.errors.push(CheckError::ArityMismatch {
-                            name: head.name.text.clone(),
+                            name: head.name.text.to_string(),
                             expected: task.arity,
                             found: head.args.len(),
                             span: head.span,
@@ -399,7 +399,7 @@ impl<'a> Lowerer<'a> {
             Some(&task) => task,
             // SHOP2 reads a subtask nothing defines as one that always fails.
             None if self.language == Language::Shop2 => {
-                self.errors.push(CheckError::UndefinedTask { name: atom.name.text.clone(), span: atom.name.span });
+                self.errors.push(CheckError::UndefinedTask { name: atom.name.text.to_string(), span: atom.name.span });
                 let id = TaskId(self.tasks.len() as u32);
                 let kind = TaskKind::Compound(Vec::new());
                 self.tasks.push(ir::Task { name, arity: atom.args.len(), kind, span: atom.span });
@@ -416,7 +416,7 @@ impl<'a> Lowerer<'a> {
         if def.arity != atom.args.len() {
             let (expected, defined) = (def.arity, def.span);
             self.errors.push(CheckError::ArityMismatch {
-                name: atom.name.text.clone(),
+                name: atom.name.text.to_string(),
                 expected,
                 found: atom.args.len(),
                 span: atom.span,

@@ -94,7 +94,7 @@ fn type_facts(problem: &ast::Problem, domain: &ir::Domain, errors: &mut Vec<Chec
                 None => "declare it in the domain's `(:types …)`".to_string(),
             };
             errors.push(CheckError::UnknownType {
-                name: o.ty.text.clone(),
+                name: o.ty.text.to_string(),
                 domain: domain.name.to_string(),
                 span: o.ty.span,
                 help,
@@ -135,12 +135,12 @@ fn fold(term: &ast::Term, what: &'static str, hooks: &Hooks, errors: &mut Vec<Ch
             Some(s) => format!("did you mean `{s}`?"),
             None => "`htnc hooks` lists the built-in hooks".to_string(),
         };
-        errors.push(CheckError::UnknownHook { name: call.hook.text.clone(), span: call.hook.span, help });
+        errors.push(CheckError::UnknownHook { name: call.hook.text.to_string(), span: call.hook.span, help });
         return None;
     };
     if !hook.arity.accepts(call.args.len()) {
         errors.push(CheckError::HookArity {
-            name: call.hook.text.clone(),
+            name: call.hook.text.to_string(),
             expected: hook.arity.to_string(),
             found: call.args.len(),
             span: call.span,
@@ -155,12 +155,16 @@ fn fold(term: &ast::Term, what: &'static str, hooks: &Hooks, errors: &mut Vec<Ch
     match f(&args) {
         Ok(v) if !v.is_finite() => {
             let message = format!("returned a value with a number that is not finite ({v})");
-            errors.push(CheckError::ConstantHookFailed { hook: call.hook.text.clone(), span: call.span, message });
+            errors.push(CheckError::ConstantHookFailed { hook: call.hook.text.to_string(), span: call.span, message });
             None
         }
         Ok(v) => Some(v),
         Err(e) => {
-            errors.push(CheckError::ConstantHookFailed { hook: call.hook.text.clone(), span: call.span, message: e.0 });
+            errors.push(CheckError::ConstantHookFailed {
+                hook: call.hook.text.to_string(),
+                span: call.span,
+                message: e.0,
+            });
             None
         }
     }
@@ -181,7 +185,7 @@ fn lower_ground_network(
         let def = &domain.tasks[task.index()];
         if def.arity != atom.args.len() {
             errors.push(CheckError::ArityMismatch {
-                name: atom.name.text.clone(),
+                name: atom.name.text.to_string(),
                 expected: def.arity,
                 found: atom.args.len(),
                 span: atom.span,

@@ -82,7 +82,7 @@ impl FileIndex {
         for d in &file.domains {
             let children = d.items.iter().map(|item| ix.item(item)).collect();
             ix.out.outline.push(Outline {
-                name: d.name.text.clone(),
+                name: d.name.text.to_string(),
                 what: "domain",
                 span: d.span,
                 name_span: d.name.span,
@@ -97,7 +97,7 @@ impl FileIndex {
                 ix.cond(goal);
             }
             ix.out.outline.push(Outline {
-                name: p.name.text.clone(),
+                name: p.name.text.to_string(),
                 what: "problem",
                 span: p.span,
                 name_span: p.name.span,
@@ -128,13 +128,13 @@ impl Indexer<'_> {
         let scope = if kind == NameKind::Variable { self.scope } else { None };
         let role = match kind {
             // A variable's first occurrence in its clause is where it is introduced.
-            NameKind::Variable if self.seen.insert((scope.map_or(0, |s| s.start), name.text.clone())) => {
+            NameKind::Variable if self.seen.insert((scope.map_or(0, |s| s.start), name.text.to_string())) => {
                 Role::Definition
             }
             NameKind::Variable => Role::Reference,
             _ => role,
         };
-        self.out.occurrences.push(Occurrence { kind, name: name.text.clone(), span: name.span, role, scope });
+        self.out.occurrences.push(Occurrence { kind, name: name.text.to_string(), span: name.span, role, scope });
     }
 
     fn item(&mut self, item: &Item) -> Outline {
@@ -157,7 +157,7 @@ impl Indexer<'_> {
                 for (i, b) in m.branches.iter().enumerate() {
                     self.cond(&b.pre);
                     self.network(&b.subtasks);
-                    let name = b.label.as_ref().map_or_else(|| format!("branch {}", i + 1), |l| l.text.clone());
+                    let name = b.label.as_ref().map_or_else(|| format!("branch {}", i + 1), |l| l.text.to_string());
                     let name_span = b.label.as_ref().map_or(b.span, |l| l.span);
                     outline.children.push(Outline {
                         name,
@@ -219,7 +219,7 @@ impl Indexer<'_> {
             }
             Cond::Bound(v, _) => self.push(NameKind::Variable, v, Role::Reference),
             Cond::Call(call) => self.call(call),
-            Cond::Atom(atom) if self.hooks.contains(&atom.name.text) => {
+            Cond::Atom(atom) if self.hooks.iter().any(|h| *h == atom.name.text) => {
                 self.push(NameKind::Hook, &atom.name, Role::Reference);
                 atom.args.iter().for_each(|t| self.term(t));
             }
@@ -237,5 +237,5 @@ impl Indexer<'_> {
 }
 
 fn leaf(head: &ast::Atom, what: &'static str, span: Span) -> Outline {
-    Outline { name: head.name.text.clone(), what, span, name_span: head.name.span, children: Vec::new() }
+    Outline { name: head.name.text.to_string(), what, span, name_span: head.name.span, children: Vec::new() }
 }

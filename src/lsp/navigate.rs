@@ -98,7 +98,8 @@ fn task_hover(ws: &Workspace, file: &File, name: &str) -> String {
                     signature.get_or_insert_with(|| one_line(f.text(m.head.span)));
                     docs.extend(doc_comment(f, m.span));
                     for (i, b) in m.branches.iter().enumerate() {
-                        let label = b.label.as_ref().map_or_else(|| format!("branch {}", i + 1), |l| l.text.clone());
+                        let label =
+                            b.label.as_ref().map_or_else(|| format!("branch {}", i + 1), |l| l.text.to_string());
                         let pre = shorten(&one_line(f.text(b.pre.span())), 80);
                         lines.push(format!("- `{label}`: `{pre}` → {}", subtask_names(&b.subtasks)));
                     }

@@ -1,6 +1,8 @@
 //! The abstract syntax tree of `.htn`, SHOP2 and HDDL files: names are still text, every node
 //! has a span.
 
+use smol_str::SmolStr;
+
 use crate::source::{Language, Span};
 
 /// A parsed file: any number of domains and problems.
@@ -15,8 +17,8 @@ pub struct File {
 /// A name with the span where it was written.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Name {
-    /// Canonical text.
-    pub text: String,
+    /// Canonical text (inline up to 23 bytes: most names are short, and a file has thousands).
+    pub text: SmolStr,
     /// Where.
     pub span: Span,
 }

@@ -1,5 +1,7 @@
 //! Reads s-expressions as domain and problem forms, collecting every shape error.
 
+use smol_str::SmolStr;
+
 use super::ast::*;
 use super::error::SyntaxError;
 use super::sexp::{Sexp, SexpKind};
@@ -47,7 +49,7 @@ fn missing(expected: &str, form: &Sexp, help: &str) -> SyntaxError {
 
 fn name(sexp: &Sexp, what: &str, errors: &mut Vec<SyntaxError>) -> Option<Name> {
     match sexp.as_symbol() {
-        Some(text) => Some(Name { text: text.to_string(), span: sexp.span }),
+        Some(text) => Some(Name { text: SmolStr::new(text), span: sexp.span }),
         None => {
             errors.push(unexpected(what, sexp, None));
             None

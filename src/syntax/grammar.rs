@@ -52,7 +52,7 @@ fn convert(pair: pest::iterators::Pair<'_, Rule>, errors: &mut Vec<SyntaxError>)
         Rule::atom => atom(pair.as_str(), span, errors)?,
         Rule::string => {
             let raw = pair.into_inner().next().map_or("", |p| p.as_str());
-            SexpKind::String(canonical(&unescape(raw)))
+            SexpKind::String(canonical(&unescape(raw)).into())
         }
         Rule::stray_close => {
             errors.push(SyntaxError::StrayClose { span });

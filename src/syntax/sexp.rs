@@ -1,8 +1,10 @@
 //! The reader of `.htn` text and the s-expression tree it produces, with spans.
 
+use smol_str::SmolStr;
+
 use super::error::SyntaxError;
 use super::scan::{MAX_NESTING, Scan, comment_end, is_delimiter, number_shape, scan};
-use crate::source::{Span, canonical, string_close};
+use crate::source::{Span, canonical_cow, string_close};
 
 /// One s-expression with its span.
 #[derive(Clone, Debug, PartialEq)]
@@ -19,15 +21,15 @@ pub enum SexpKind {
     /// `( … )`.
     List(Vec<Sexp>),
     /// A bare symbol, already in canonical (lower-case) form.
-    Symbol(String),
+    Symbol(SmolStr),
     /// `?name`, canonical form without the `?`.
-    Variable(String),
+    Variable(SmolStr),
     /// An integer literal.
     Int(i64),
     /// A floating-point literal.
     Float(f64),
     /// `"text"`, a symbol whose name may hold spaces; canonical (lower-case) form.
-    String(String),
+    String(SmolStr),
 }
 
 impl Sexp {
@@ -130,7 +132,7 @@ fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
                 };
                 i = end;
                 Sexp {
-                    kind: SexpKind::String(canonical(&unescape(&text[start + 1..end - 1]))),
+                    kind: SexpKind::String(SmolStr::new(canonical_cow(&unescape(&text[start + 1..end - 1])))),
                     span: Span::new(start, end),
                 }
             }
@@ -165,9 +167,11 @@ pub(super) fn atom(text: &str, span: Span, errors: &mut Vec<SyntaxError>) -> Opt
             errors.push(SyntaxError::EmptyVariable { span });
             return None;
         }
-        return Some(SexpKind::Variable(canonical(name)));
+        return Some(SexpKind::Variable(SmolStr::new(canonical_cow(name))));
     }
-    let Some(looks_float) = number_shape(text) else { return Some(SexpKind::Symbol(canonical(text))) };
+    let Some(looks_float) = number_shape(text) else {
+        return Some(SexpKind::Symbol(SmolStr::new(canonical_cow(text))));
+    };
     match (looks_float, text.parse::<i64>()) {
         (false, Ok(i)) => Some(SexpKind::Int(i)),
         // An integer that does not fit is refused, not silently rounded to a float.
@@ -215,7 +219,7 @@ mod tests {
 
     #[test]
     fn atoms_are_numbers_only_when_all_of_them_is_one() {
-        let sym = |s: &str| SexpKind::Symbol(s.to_string());
+        let sym = |s: &str| SexpKind::Symbol(s.into());
         let (got, errors) = kinds("1 -2 +3 1.5 -2.5e3 1E+2 1.e5 1.5e 1e 1.2.3 12abc + - . e5 Foo");
         assert_eq!(errors, 0);
         assert_eq!(
@@ -248,10 +252,10 @@ mod tests {
         assert_eq!(
             got,
             [
-                SexpKind::Variable("x".to_string()),
-                SexpKind::Variable("long-name".to_string()),
-                SexpKind::Variable("1".to_string()),
-                SexpKind::List(vec![Sexp { kind: SexpKind::Symbol("a?b".to_string()), span: Span::new(20, 23) }]),
+                SexpKind::Variable("x".into()),
+                SexpKind::Variable("long-name".into()),
+                SexpKind::Variable("1".into()),
+                SexpKind::List(vec![Sexp { kind: SexpKind::Symbol("a?b".into()), span: Span::new(20, 23) }]),
             ]
         );
     }

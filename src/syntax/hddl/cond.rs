@@ -4,15 +4,16 @@ use super::super::ast::{Atom, Cond, Name, Network, Term, Typed};
 use super::super::sexp::{Sexp, SexpKind};
 use super::{Namespace, Reader, conjuncts};
 use crate::source::{Span, TYPE_PREDICATE};
+use smol_str::SmolStr;
 
 /// The variables visible in a form: parameters, then `forall`/`exists` variables.
-pub(super) type Scope = Vec<String>;
+pub(super) type Scope = Vec<SmolStr>;
 
 /// `(:type ?VAR TYPE)`.
 pub(super) fn type_literal(t: &Typed) -> Cond {
     let span = t.name.span;
     Cond::Atom(Atom {
-        name: Name { text: TYPE_PREDICATE.to_string(), span: t.ty.span },
+        name: Name { text: SmolStr::new_static(TYPE_PREDICATE), span: t.ty.span },
         args: vec![Term::Var(t.name.clone()), Term::Symbol(t.ty.clone())],
         span,
     })
@@ -29,7 +30,7 @@ pub(super) fn type_literal(t: &Typed) -> Cond {
 /// `forall`) and `constraints`, whose variables are bound by then.
 pub(super) fn precondition(
     params: &[Typed],
-    known: &[String],
+    known: &[SmolStr],
     pre: Option<Cond>,
     constraints: Option<Cond>,
     span: Span,
@@ -49,7 +50,7 @@ pub(super) fn precondition(
     if let Some(pre) = pre {
         split(pre);
     }
-    let mut bound: Vec<String> = known.to_vec();
+    let mut bound: Vec<SmolStr> = known.to_vec();
     let mut typed = vec![false; params.len()];
     let mut all = Vec::new();
     type_checks(params, &bound, &mut typed, &mut all);
@@ -70,7 +71,7 @@ pub(super) fn precondition(
 }
 
 /// Appends the type checks of the parameters bound so far.
-fn type_checks(params: &[Typed], bound: &[String], typed: &mut [bool], out: &mut Vec<Cond>) {
+fn type_checks(params: &[Typed], bound: &[SmolStr], typed: &mut [bool], out: &mut Vec<Cond>) {
     for (p, done) in params.iter().zip(typed.iter_mut()) {
         if !*done && bound.contains(&p.name.text) {
             *done = true;
@@ -272,7 +273,7 @@ impl Reader<'_> {
                 if let Some(first) = ids.iter().find(|i| i.text == id.text) {
                     self.errors.push(super::super::error::SyntaxError::Duplicate {
                         what: "subtask id",
-                        name: id.text.clone(),
+                        name: id.text.to_string(),
                         span: id.span,
                         first: first.span,
                     });
@@ -373,7 +374,7 @@ impl Reader<'_> {
             };
             self.errors.push(super::super::error::SyntaxError::Undeclared {
                 what: "subtask id",
-                name: id.text,
+                name: id.text.to_string(),
                 span: sexp.span,
                 help,
             });

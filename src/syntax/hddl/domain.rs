@@ -1,5 +1,7 @@
 //! `(define (domain NAME) …)`: types, constants, predicates, tasks, methods and actions.
 
+use smol_str::SmolStr;
+
 use super::super::ast::{Atom, Branch, Declarations, Domain, Item, Method, Name, Operator, Term, Typed};
 use super::super::error::SyntaxError;
 use super::super::sexp::Sexp;
@@ -154,7 +156,7 @@ fn method(r: &mut Reader<'_>, form: &Sexp, parts: &[Sexp], seen: &mut Vec<Name>)
     if let Some(first) = seen.iter().find(|m| m.text == label.text) {
         r.errors.push(SyntaxError::Duplicate {
             what: "method",
-            name: label.text.clone(),
+            name: label.text.to_string(),
             span: label.span,
             first: first.span,
         });
@@ -177,7 +179,7 @@ fn method(r: &mut Reader<'_>, form: &Sexp, parts: &[Sexp], seen: &mut Vec<Name>)
         return None;
     }
     let (pre, constraints) = (pre.flatten(), constraints.flatten());
-    let known: Vec<String> = head.as_ref().map_or_else(Vec::new, |h| {
+    let known: Vec<SmolStr> = head.as_ref().map_or_else(Vec::new, |h| {
         h.args
             .iter()
             .filter_map(|t| match t {
@@ -244,7 +246,7 @@ fn action(r: &mut Reader<'_>, form: &Sexp, parts: &[Sexp]) -> Option<Operator> {
         return None;
     }
     // An action's arguments all come from the subtask that calls it.
-    let known: Vec<String> = params.iter().map(|p| p.name.text.clone()).collect();
+    let known: Vec<SmolStr> = params.iter().map(|p| p.name.text.clone()).collect();
     let pre = precondition(&params, &known, pre, None, form.span);
     let head = Atom { name, args: vars(&params), span: form.span };
     Some(Operator { head, pre, delete, add, cost: None, span: form.span })

@@ -13,6 +13,7 @@ mod domain;
 mod problem;
 
 use indexmap::IndexMap;
+use smol_str::SmolStr;
 
 use super::ast::{File, Name, Spellings, Typed};
 use super::error::SyntaxError;
@@ -100,7 +101,7 @@ impl<'a> Reader<'a> {
         let name = self.name(sexp, what)?;
         let written = self.text.get(sexp.span.start as usize..sexp.span.end as usize).unwrap_or(&name.text);
         let table = &mut self.spellings[ns as usize];
-        match table.get(&name.text) {
+        match table.get(name.text.as_str()) {
             Some((first_spelling, first)) if first_spelling != written => {
                 self.errors.push(SyntaxError::CaseClash {
                     name: written.to_string(),
@@ -111,7 +112,7 @@ impl<'a> Reader<'a> {
             }
             Some(_) => {}
             None => {
-                table.insert(name.text.clone(), (written.to_string(), sexp.span));
+                table.insert(name.text.to_string(), (written.to_string(), sexp.span));
             }
         }
         Some(name)
@@ -225,7 +226,7 @@ impl<'a> Reader<'a> {
             };
             match name {
                 Some(name) => {
-                    let object = Name { text: "object".to_string(), span: name.span };
+                    let object = Name { text: SmolStr::new_static("object"), span: name.span };
                     out.push(Typed { name, ty: object });
                 }
                 None => ok = false,
@@ -246,7 +247,12 @@ impl<'a> Reader<'a> {
                     Some(s) => format!("did you mean `{s}`?"),
                     None => "declare it in `(:types …)`".to_string(),
                 };
-                self.errors.push(SyntaxError::Undeclared { what: "type", name: used.text, span: used.span, help });
+                self.errors.push(SyntaxError::Undeclared {
+                    what: "type",
+                    name: used.text.to_string(),
+                    span: used.span,
+                    help,
+                });
             }
         }
     }
