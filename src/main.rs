@@ -15,7 +15,8 @@ fn main() -> ExitCode {
     let args = cli::Cli::parse();
     // A stack segment of our own on the main thread: a thread would cost its creation and join
     // on every command (0.3 ms of `htnc hooks`' 2.4 here), a segment one mapping.
-    match catch_unwind(AssertUnwindSafe(|| stacker::grow(STACK, || args.run()))) {
+    let run = || if args.needs_deep_stack() { stacker::grow(STACK, || args.run()) } else { args.run() };
+    match catch_unwind(AssertUnwindSafe(run)) {
         Ok(Ok(code)) => code,
         Ok(Err(e)) => {
             eprintln!("error: {e}");

@@ -98,6 +98,42 @@ fn the_deepest_nesting_the_reader_accepts_parses_on_a_two_megabyte_stack() {
     assert!(past.contains("nested more than"), "{past}");
 }
 
+/// The commands that run on the main thread's own stack (`Cli::needs_deep_stack`) handle
+/// conditions nested as deep as the reader accepts with a 1 MiB stack.
+#[cfg(unix)]
+#[test]
+fn the_shallow_commands_handle_the_deepest_nesting_on_a_one_megabyte_main_stack() {
+    let mut cond = "(p ?x)".to_string();
+    for _ in 0..124 {
+        cond = format!("(and (r ?x) (or (q ?x) {cond}))");
+    }
+    let dir = common::scratch("deep-main-stack");
+    let domain = dir.join("deep.htn");
+    std::fs::write(&domain, format!("(defdomain deep ((:operator (!a ?x) ({cond}) () ((p ?x) (q ?x) (r ?x)))))"))
+        .expect("write");
+    let path = domain.to_str().expect("path");
+    let out = dir.join("hddl");
+    for args in [
+        vec!["check", path],
+        vec!["check", "--format", "json", path],
+        vec!["compile", "--emit", "planner", "--format", "json", path],
+        vec!["compile", "--emit", "causes", path],
+        vec!["export", "hddl", path, "--output", out.to_str().expect("path")],
+        vec!["fmt", path],
+    ] {
+        let run = std::process::Command::new("sh")
+            .arg("-c")
+            .arg("ulimit -s 1024 && exec \"$0\" \"$@\"")
+            .arg(env!("CARGO_BIN_EXE_htnc"))
+            .args(&args)
+            .output()
+            .expect("run htnc");
+        assert_eq!(run.status.code(), Some(0), "{args:?}: {}", String::from_utf8_lossy(&run.stderr));
+    }
+    assert!(std::fs::read_to_string(&domain).expect("read").lines().count() > 124, "formatted in place");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn a_ten_thousand_step_plan_fits_a_two_megabyte_stack() {
     let plan = on_small_stack(|| {

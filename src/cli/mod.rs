@@ -80,6 +80,17 @@ pub enum CliError {
 }
 
 impl Cli {
+    /// Whether the command may recurse once per level of a plan or covering tree inside serde
+    /// (printing or reading one), and so must run on the large stack segment. The others
+    /// recurse at most as deep as the reader's nesting limit, which the main thread's stack
+    /// holds, and are spared the segment's set-up (an eighth of `htnc hooks`).
+    pub fn needs_deep_stack(&self) -> bool {
+        !matches!(
+            self.command,
+            Command::Check(_) | Command::Compile(_) | Command::Export(_) | Command::Fmt(_) | Command::Hooks(_)
+        )
+    }
+
     /// Runs the chosen subcommand.
     pub fn run(self) -> Result<ExitCode, CliError> {
         match self.command {
