@@ -17,7 +17,7 @@ mod verify;
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{ArgMatches, FromArgMatches, Parser, Subcommand};
 
 /// htnc: one HTN domain source for planning and for explaining observed actions.
 #[derive(Parser)]
@@ -27,40 +27,104 @@ pub struct Cli {
     command: Command,
 }
 
-#[derive(Subcommand)]
-enum Command {
+/// A one-line documentation comment as clap's derive shows it: without its final period.
+fn summary(doc: &'static str) -> &'static str {
+    let doc = doc.trim();
+    doc.strip_suffix('.').unwrap_or(doc)
+}
+
+/// The subcommands, each with the one line `htnc --help` lists it by. Each one's own arguments
+/// are added only when it is the one run (or its help is shown): building every subcommand's
+/// arguments was a third of the instructions of `htnc hooks`.
+macro_rules! subcommands {
+    ($(#[doc = $about:literal] $variant:ident($name:literal, $args:ty),)+) => {
+        enum Command {
+            $($variant($args),)+
+        }
+
+        impl Subcommand for Command {
+            fn augment_subcommands(cmd: clap::Command) -> clap::Command {
+                // The line is set again once the arguments are added, over the one their
+                // struct's own documentation sets, as clap's derive does.
+                cmd$(.subcommand(
+                    clap::Command::new($name)
+                        .about(summary($about))
+                        .defer(|cmd| <$args as clap::Args>::augment_args(cmd).about(summary($about)).long_about(None)),
+                ))+
+            }
+
+            fn augment_subcommands_for_update(cmd: clap::Command) -> clap::Command {
+                Self::augment_subcommands(cmd)
+            }
+
+            fn has_subcommand(name: &str) -> bool {
+                matches!(name, $($name)|+)
+            }
+        }
+
+        impl FromArgMatches for Command {
+            fn from_arg_matches(matches: &ArgMatches) -> Result<Self, clap::Error> {
+                Self::from_arg_matches_mut(&mut matches.clone())
+            }
+
+            fn from_arg_matches_mut(matches: &mut ArgMatches) -> Result<Self, clap::Error> {
+                match matches.remove_subcommand() {
+                    $(Some((name, mut sub)) if name == $name => {
+                        Ok(Command::$variant(<$args as FromArgMatches>::from_arg_matches_mut(&mut sub)?))
+                    })+
+                    _ => Err(clap::Error::new(clap::error::ErrorKind::MissingSubcommand)),
+                }
+            }
+
+            fn update_from_arg_matches(&mut self, matches: &ArgMatches) -> Result<(), clap::Error> {
+                *self = Self::from_arg_matches(matches)?;
+                Ok(())
+            }
+        }
+
+        impl Command {
+            fn run(self) -> Result<ExitCode, CliError> {
+                match self {
+                    $(Command::$variant(c) => c.run(),)+
+                }
+            }
+        }
+    };
+}
+
+subcommands! {
     /// Check domain and problem files and report every diagnostic.
-    Check(check::Check),
+    Check("check", check::Check),
     /// Compile a domain and dump its planner or CAUSES table.
-    Compile(compile::Compile),
+    Compile("compile", compile::Compile),
     /// Explain every session of a plan corpus and score it against its goal.
-    Eval(eval::Eval),
+    Eval("eval", eval::Eval),
     /// Explain observed actions: top-level covers pruned by parsimony.
-    Explain(explain::Explain),
+    Explain("explain", explain::Explain),
     /// Export a domain and its problems to HDDL, for other planners.
-    Export(export::Export),
+    Export("export", export::Export),
     /// Lay out .htn files in the canonical way (--check: only report which would change).
-    Fmt(fmt::Fmt),
+    Fmt("fmt", fmt::Fmt),
     /// Plan a problem (SHOP2 semantics).
-    Plan(plan::Plan),
+    Plan("plan", plan::Plan),
     /// Learn method-choice probabilities from the true trees of a plan corpus.
-    Priors(recognize::Priors),
+    Priors("priors", recognize::Priors),
     /// Recognise the goals a plan prefix may serve, ranked by probability.
-    Recognize(recognize::Recognize),
+    Recognize("recognize", recognize::Recognize),
     /// Generate a plan-recognition corpus (JSON lines) by random planning.
-    Generate(generate::Generate),
+    Generate("generate", generate::Generate),
     /// List the built-in hooks.
-    Hooks(hooks::HooksCmd),
+    Hooks("hooks", hooks::HooksCmd),
     /// Imitate a demonstration in a new scene: explain it, match its objects, plan.
-    Imitate(imitate::Imitate),
+    Imitate("imitate", imitate::Imitate),
     /// Serve the Language Server Protocol over stdio (for editors).
-    Lsp(lsp::Lsp),
+    Lsp("lsp", lsp::Lsp),
     /// Add the skill a demonstration shows to a domain as a new method.
-    Learn(imitate::Learn),
+    Learn("learn", imitate::Learn),
     /// Print a SMILE demonstration's initial scene, or a random new scene like it (--seed).
-    Scene(imitate::SceneCmd),
+    Scene("scene", imitate::SceneCmd),
     /// Check a plan (IPC format or htnc's JSON) against a problem.
-    Verify(verify::Verify),
+    Verify("verify", verify::Verify),
 }
 
 /// A failure that is not a diagnostic of the input (unreadable file, bad output path).
@@ -93,24 +157,7 @@ impl Cli {
 
     /// Runs the chosen subcommand.
     pub fn run(self) -> Result<ExitCode, CliError> {
-        match self.command {
-            Command::Check(c) => c.run(),
-            Command::Compile(c) => c.run(),
-            Command::Eval(c) => c.run(),
-            Command::Explain(c) => c.run(),
-            Command::Export(c) => c.run(),
-            Command::Fmt(c) => c.run(),
-            Command::Plan(c) => c.run(),
-            Command::Priors(c) => c.run(),
-            Command::Recognize(c) => c.run(),
-            Command::Generate(c) => c.run(),
-            Command::Hooks(c) => c.run(),
-            Command::Imitate(c) => c.run(),
-            Command::Learn(c) => c.run(),
-            Command::Lsp(c) => c.run(),
-            Command::Scene(c) => c.run(),
-            Command::Verify(c) => c.run(),
-        }
+        self.command.run()
     }
 }
 
@@ -122,7 +169,8 @@ mod tests {
 
     /// Every flag that takes a time limit: its long name says so.
     fn duration_flags() -> Vec<(String, String, usize, Vec<String>)> {
-        let cli = super::Cli::command();
+        let mut cli = super::Cli::command();
+        cli.build();
         let mut out = Vec::new();
         for sub in cli.get_subcommands() {
             let positionals = sub.get_positionals().filter(|a| a.is_required_set()).count();
