@@ -9,6 +9,11 @@
 //! for each space; an observed action also gets the primitive-task `!`:
 //! `"move arm and grasp"` is `!move-arm-and-grasp`, `"move object"` is `move-object`.
 
+use std::borrow::Cow;
+
+use rustc_hash::FxHashMap;
+use serde::Deserialize;
+
 use super::Observations;
 use super::observations::json::Shapes;
 use super::observations::{ObservationError, Step, with_states};
@@ -122,6 +127,107 @@ pub(crate) fn read(
     }
 }
 
+/// A demonstration of the expected shape, as serde reads it straight from the text: names
+/// borrowed, no `serde_json::Value` tree. Anything else (a shape error, an empty `steps`, a
+/// duplicate field) is read again through the `Value` path, which says what is wrong and where.
+#[derive(Deserialize)]
+struct Demo<'a> {
+    #[serde(borrow)]
+    steps: Vec<DemoStep<'a>>,
+}
+
+#[derive(Deserialize)]
+struct DemoStep<'a> {
+    #[serde(borrow)]
+    state: DemoState<'a>,
+    #[serde(borrow)]
+    task: Cow<'a, str>,
+    args: Vec<serde_json::Value>,
+}
+
+#[derive(Deserialize)]
+struct DemoState<'a> {
+    #[serde(borrow)]
+    objects: Objects<'a>,
+    #[serde(borrow)]
+    gripping: [Cow<'a, str>; 2],
+}
+
+/// A state's objects, id and type, in the order written. A repeated id is refused here (the
+/// `Value` path reads it as a JSON object does: first place, last type), which spares hashing
+/// every id of every state.
+struct Objects<'a>(Vec<(Cow<'a, str>, Cow<'a, str>)>);
+
+impl<'de: 'a, 'a> Deserialize<'de> for Objects<'a> {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Visit<'a>(std::marker::PhantomData<&'a ()>);
+        impl<'de: 'a, 'a> serde::de::Visitor<'de> for Visit<'a> {
+            type Value = Objects<'a>;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("an object of id -> type")
+            }
+            fn visit_map<M: serde::de::MapAccess<'de>>(self, mut map: M) -> Result<Objects<'a>, M::Error> {
+                let mut pairs = Vec::with_capacity(map.size_hint().unwrap_or(64));
+                while let Some((id, ty)) = map.next_entry::<Borrowed<'a>, Borrowed<'a>>()? {
+                    pairs.push((id.0, ty.0));
+                }
+                let mut ids: Vec<&str> = pairs.iter().map(|(id, _)| id.as_ref()).collect();
+                ids.sort_unstable();
+                match ids.windows(2).find(|w| w[0] == w[1]) {
+                    Some(w) => Err(serde::de::Error::custom(format_args!("repeated object id {}", w[0]))),
+                    None => Ok(Objects(pairs)),
+                }
+            }
+        }
+        deserializer.deserialize_map(Visit(std::marker::PhantomData))
+    }
+}
+
+/// A string, borrowed from the text unless it has escapes.
+#[derive(Deserialize)]
+struct Borrowed<'a>(#[serde(borrow)] Cow<'a, str>);
+
+/// The observations of a SMILE demonstration read from its text, if it has exactly the expected
+/// shape (`None`: read it as JSON, through [`read`]). Reading the `Value` tree and walking it
+/// was most of `htnc explain` on a short demonstration.
+pub(crate) fn read_text(
+    text: &str,
+    domain: &Domain,
+    background: &[Fact],
+) -> Option<Result<Observations, Vec<ObservationError>>> {
+    // Only SMILE has `task` keys: other observation documents skip the attempt.
+    if !text.contains("\"task\"") {
+        return None;
+    }
+    let demo: Demo<'_> = serde_json::from_str(text).ok()?;
+    if demo.steps.is_empty() {
+        return None;
+    }
+    let (type_pred, gripping_pred) = (Symbol::intern("type"), Symbol::intern("gripping"));
+    // Every state names the same objects and types again: each name is interned once.
+    let mut names: FxHashMap<&str, Value> = FxHashMap::default();
+    let mut sym = |name| names.entry(name).or_insert_with(|| Value::Sym(Symbol::intern_canonical(name))).clone();
+    let mut steps = Vec::with_capacity(demo.steps.len());
+    for step in &demo.steps {
+        let mut facts = Vec::with_capacity(background.len() + step.state.objects.0.len() + 2);
+        facts.extend_from_slice(background);
+        for (id, ty) in &step.state.objects.0 {
+            let args = [sym(id.as_ref()), sym(ty.as_ref())];
+            facts.push(Fact { pred: type_pred, args: Box::new(args) });
+        }
+        for (arm, held) in step.state.gripping.iter().enumerate() {
+            let args = [Value::Float(arm as f64 + 1.0), sym(held.as_ref())];
+            facts.push(Fact { pred: gripping_pred, args: Box::new(args) });
+        }
+        let args: Box<[Value]> = step.args.iter().map(Value::from_json_with_matrices).collect::<Result<_, _>>().ok()?;
+        steps.push((facts, (task_symbol(&step.task, true), args, None)));
+    }
+    Some(with_states(domain, steps).map_err(|e| {
+        let locator = Locator::new(text);
+        super::observations::locate_actions(e, &|i| locator.span(&JsonPath::root().key("steps").index(i)))
+    }))
+}
+
 /// The demonstration's ground truth as intentions of the domain: an element names an action
 /// if the domain has it as a primitive task (`press dock toggle`), else a compound task. Extra
 /// arguments beyond the task's arity (the state copct gives `open dock drawer`, which the span
@@ -147,4 +253,58 @@ pub fn ground_truth(json: &serde_json::Value, domain: &Domain) -> Result<Vec<Int
         out.push(Intention { task, args: values.iter().take(arity).cloned().map(Some).collect() });
     }
     if shapes.errors.is_empty() { Ok(out) } else { Err(shapes.errors) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::source::Source;
+
+    /// The typed reading and the `Value` reading of a text, side by side (`None` when the typed
+    /// reading leaves the text to the other).
+    fn both(text: &str, domain: &Domain) -> (Option<String>, String) {
+        let typed = read_text(text, domain, &[]).map(|r| format!("{r:?}"));
+        let json: serde_json::Value = serde_json::from_str(text).expect("JSON");
+        (typed, format!("{:?}", read(&json, domain, &Locator::new(text), &[])))
+    }
+
+    #[test]
+    fn the_typed_reading_gives_what_the_value_reading_gives_or_leaves_the_text_to_it() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let domain_text = std::fs::read_to_string(root.join("domains/baxter.htn")).expect("domain");
+        let loaded = crate::load(vec![Source::new("baxter.htn", domain_text)], &crate::Hooks::builtin());
+        let domain = &loaded.domains[0].domain;
+        let mut demos = vec![std::fs::read_to_string(root.join("examples/dock-demo.json")).expect("demo")];
+        let corpus = root.join("../shared/corpora/baxter");
+        let mut paths: Vec<_> =
+            std::fs::read_dir(&corpus).map(|d| d.flatten().map(|e| e.path()).collect()).unwrap_or_default();
+        paths.retain(|p| p.extension().is_some_and(|e| e == "json"));
+        paths.sort();
+        if paths.is_empty() {
+            eprintln!("notice: no demonstrations under {}; only the bundled one is read", corpus.display());
+        }
+        demos.extend(paths.iter().map(|p| std::fs::read_to_string(p).expect("demo")));
+        for demo in &demos {
+            // As written, with escapes and capitals, with fields of no use, and with an action
+            // the domain does not have: the same observations or the same errors.
+            let variants = [
+                demo.clone(),
+                demo.replacen("\"table\"", "\"t\\u0061ble\"", 1).replacen("\"Block\"", "\"BLOCK\"", 3),
+                demo.replacen("\"state\": {", "\"state\": {\"more\": [1], ", 2),
+                demo.replacen("\"task\": \"", "\"task\": \"fly ", 1),
+            ];
+            for text in &variants {
+                let (typed, value) = both(text, domain);
+                assert_eq!(typed.as_ref(), Some(&value));
+            }
+            // A repeated id, a third arm, a missing task: left to the `Value` reading.
+            for text in [
+                demo.replacen("\"table\": \"Block\"", "\"table\": \"Block\", \"table\": \"Prism\"", 1),
+                demo.replacen("\"gripping\": [", "\"gripping\": [\"nothing\", ", 1),
+                demo.replacen("\"task\":", "\"tusk\":", 1),
+            ] {
+                assert_eq!(both(&text, domain).0, None);
+            }
+        }
+    }
 }

@@ -148,6 +148,9 @@ pub fn read_in(source: &Source, domain: &Domain, background: &[Fact]) -> Result<
     if source.text.trim_start().starts_with('(') || source.text.trim_start().starts_with(';') {
         return read_sexp(source, domain, background);
     }
+    if let Some(read) = super::smile::read_text(&source.text, domain, background) {
+        return read;
+    }
     let json: serde_json::Value = serde_json::from_str(&source.text).map_err(|e| {
         let at = offset_of(&source.text, e.line(), e.column());
         vec![ObservationError::Json { message: crate::json::message(&e), span: Span::new(at, at) }]
