@@ -7,8 +7,8 @@ use pest_derive::Parser;
 use proptest::prelude::*;
 
 use super::error::SyntaxError;
-use super::scan::{MAX_NESTING, Scan, scan};
-use super::sexp::{Sexp, SexpKind, atom, parse_sexps, unescape};
+use super::scan::MAX_NESTING;
+use super::sexp::{Sexp, SexpKind, atom, parse_sexps, scanned, unescape};
 use crate::source::{Span, canonical};
 
 #[derive(Parser)]
@@ -18,17 +18,7 @@ struct HtnParser;
 /// The grammar's reading of a text: pest's parse tree converted as the reader builds its own.
 fn grammar_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
     // The pre-scan guards pest's recursion and its backtracking on an unclosed `#|`.
-    let text = match scan(text) {
-        Scan::Clean => text,
-        Scan::TooDeep(span) => {
-            errors.push(SyntaxError::TooDeep { span, limit: MAX_NESTING });
-            return Vec::new();
-        }
-        Scan::UnterminatedComment(at) => {
-            errors.push(SyntaxError::UnterminatedComment { span: Span::new(at, at + 2) });
-            &text[..at]
-        }
-    };
+    let Some(text) = scanned(text, errors) else { return Vec::new() };
     let file = HtnParser::parse(Rule::file, text).expect("the grammar accepts every text").next();
     file.into_iter().flat_map(|file| file.into_inner()).filter_map(|pair| convert(pair, errors)).collect()
 }

@@ -64,18 +64,23 @@ impl Sexp {
 
 /// Parses a whole text into its top-level s-expressions, collecting every syntax error.
 pub fn parse_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
-    let text = match scan(text) {
-        Scan::Clean => text,
+    scanned(text, errors).map_or_else(Vec::new, |text| read(text, errors))
+}
+
+/// The part of the text to read after the pre-scan: all of it, the part before an unclosed
+/// `#|`, or nothing when it nests too deep (each reported).
+pub(super) fn scanned<'t>(text: &'t str, errors: &mut Vec<SyntaxError>) -> Option<&'t str> {
+    match scan(text) {
+        Scan::Clean => Some(text),
         Scan::TooDeep(span) => {
             errors.push(SyntaxError::TooDeep { span, limit: MAX_NESTING });
-            return Vec::new();
+            None
         }
         Scan::UnterminatedComment(at) => {
             errors.push(SyntaxError::UnterminatedComment { span: Span::new(at, at + 2) });
-            &text[..at]
+            Some(&text[..at])
         }
-    };
-    read(text, errors)
+    }
 }
 
 /// Reads the text as `grammar/htn.pest` does, in one pass with a stack of open lists instead of
