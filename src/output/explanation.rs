@@ -4,7 +4,7 @@ use serde::Serialize;
 use serde_json::Value as Json;
 
 use super::plan::action_json;
-use super::trees::{intention_json, intention_text, tree_dot, tree_json, tree_text};
+use super::trees::{TreeJson, intention_json, intention_text, tree_dot, tree_text};
 use crate::causes::Causes;
 use crate::explain::complete::Completion;
 use crate::explain::{Count, Explanation, NodeId, Observations, Status, Tree, tree};
@@ -35,7 +35,7 @@ fn count(c: &Option<Count>) -> String {
     c.as_ref().map_or_else(|| "unknown".to_string(), |c| c.to_string())
 }
 
-impl View<'_> {
+impl<'a> View<'a> {
     fn tree(&self, node: NodeId) -> Tree {
         tree(self.domain, self.causes, self.obs, &self.explanation.table, node)
     }
@@ -69,7 +69,7 @@ impl View<'_> {
     }
 
     /// The JSON document (the keys are part of htnc's interface).
-    pub fn json(&self) -> ExplanationJson {
+    pub fn json(&self) -> ExplanationJson<'a> {
         let e = self.explanation;
         ExplanationJson {
             status: e.status,
@@ -94,7 +94,7 @@ impl View<'_> {
                                 task: intention_json(self.domain, &node.intention),
                                 start: node.start,
                                 end: node.end,
-                                tree: tree_json(self.domain, &self.tree(r)),
+                                tree: TreeJson::new(self.domain, self.tree(r)),
                                 unfinished: node.unfinished,
                                 completion: e.table.completions.get(&r).map(|c| completion_json(self.domain, c)),
                             }
@@ -129,13 +129,13 @@ impl View<'_> {
 
 /// `htnc explain --format json`.
 #[derive(Serialize)]
-pub struct ExplanationJson {
+pub struct ExplanationJson<'a> {
     status: Status,
     observations: usize,
     parsimony: crate::explain::Parsimony,
     interleave_bound: Option<usize>,
     counts: CountsJson,
-    covers: Vec<CoverJson>,
+    covers: Vec<CoverJson<'a>>,
 }
 
 #[derive(Serialize)]
@@ -147,16 +147,16 @@ struct CountsJson {
 }
 
 #[derive(Serialize)]
-struct CoverJson {
-    roots: Vec<RootJson>,
+struct CoverJson<'a> {
+    roots: Vec<RootJson<'a>>,
 }
 
 #[derive(Serialize)]
-struct RootJson {
+struct RootJson<'a> {
     task: Json,
     start: u32,
     end: u32,
-    tree: Json,
+    tree: TreeJson<'a>,
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     unfinished: bool,
     #[serde(skip_serializing_if = "Option::is_none")]

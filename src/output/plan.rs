@@ -3,7 +3,7 @@
 use serde::Serialize;
 use serde_json::Value as Json;
 
-use super::trees::{intention_json, node_json, tree_dot, tree_json, tree_text};
+use super::trees::{PlanTreeJson, intention_json, tree_dot, tree_text};
 use crate::ir::print;
 use crate::ir::{Domain, Fact, GroundTask};
 use crate::planner::{Outcome, Reason, Status};
@@ -37,19 +37,11 @@ fn fact_json(f: &Fact) -> Json {
 
 /// The tree of a plan as one NODE: the single top-level task's tree, or, for several top-level
 /// tasks, a root named after the problem with branch `:problem`.
-pub fn plan_tree_json(domain: &Domain, problem: &str, trees: &[Tree]) -> Json {
-    match trees {
-        [one] => tree_json(domain, one),
-        many => node_json(
-            Json::Array(vec![Json::from(problem)]),
-            ":problem",
-            None,
-            many.iter().map(|t| tree_json(domain, t)).collect(),
-        ),
-    }
+pub fn plan_tree_json<'a>(domain: &'a Domain, problem: &'a str, trees: &'a [Tree]) -> PlanTreeJson<'a> {
+    PlanTreeJson::new(domain, problem, trees)
 }
 
-impl View<'_> {
+impl<'a> View<'a> {
     /// Readable text.
     pub fn text(&self) -> String {
         let o = self.outcome;
@@ -113,7 +105,7 @@ impl View<'_> {
     }
 
     /// The JSON document (the keys are part of htnc's interface).
-    pub fn json(&self) -> PlanJson {
+    pub fn json(&self) -> PlanJson<'a> {
         let o = self.outcome;
         PlanJson {
             status: o.status,
@@ -167,9 +159,9 @@ impl View<'_> {
 
 /// `htnc plan --format json`.
 #[derive(Serialize)]
-pub struct PlanJson {
+pub struct PlanJson<'a> {
     status: Status,
-    plans: Vec<PlanEntry>,
+    plans: Vec<PlanEntry<'a>>,
     #[serde(skip_serializing_if = "Option::is_none")]
     failure: Option<FailureJson>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -184,9 +176,9 @@ struct StatsJson {
 }
 
 #[derive(Serialize)]
-struct PlanEntry {
+struct PlanEntry<'a> {
     actions: Vec<Json>,
-    tree: Json,
+    tree: PlanTreeJson<'a>,
     cost: f64,
     #[serde(skip_serializing_if = "Option::is_none")]
     final_state: Option<Vec<Json>>,

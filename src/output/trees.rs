@@ -1,5 +1,7 @@
 //! Intentions and decomposition trees as text and JSON, for plans and explanations alike.
 
+use serde::ser::{SerializeMap, SerializeSeq};
+use serde::{Serialize, Serializer};
 use serde_json::Value as Json;
 
 use crate::ir::Domain;
@@ -30,31 +32,106 @@ pub fn intention_json(domain: &Domain, i: &Intention) -> Json {
 
 /// A tree in the planner's format: `[name, arg…]` for an action,
 /// `{"task": [...], "branch": LABEL, "leaves": [i, …], "children": [...]}` for a compound task
-/// (`leaves`: the positions of the actions it covers).
-pub fn tree_json(domain: &Domain, t: &Tree) -> Json {
-    crate::stack::deep(|| match t {
-        Tree::Action { task, .. } => intention_json(domain, task),
-        Tree::Task { task, branch, children, .. } => node_json(
-            intention_json(domain, task),
-            branch,
-            Some(t.leaves()),
-            children.iter().map(|c| tree_json(domain, c)).collect(),
-        ),
-    })
+/// (`leaves`: the positions of the actions it covers). Written by serde as it is walked, not
+/// built as a `serde_json::Value` first: building the values and then writing them was a tenth
+/// of a short `explain --format json`.
+pub struct TreeJson<'a> {
+    domain: &'a Domain,
+    tree: Tree,
 }
 
-/// A compound node's object, its members in the documented order. Built member by member:
-/// `serde_json::json!` would copy each child's value (it serialises its arguments), once per
-/// level, which made a deep tree's JSON cubic in its depth.
-pub fn node_json(task: Json, branch: &str, leaves: Option<Vec<u32>>, children: Vec<Json>) -> Json {
-    let mut node = serde_json::Map::new();
-    node.insert("task".to_string(), task);
-    node.insert("branch".to_string(), Json::from(branch));
-    if let Some(leaves) = leaves {
-        node.insert("leaves".to_string(), Json::from(leaves));
+impl<'a> TreeJson<'a> {
+    /// A tree of `domain`.
+    pub fn new(domain: &'a Domain, tree: Tree) -> Self {
+        TreeJson { domain, tree }
     }
-    node.insert("children".to_string(), Json::Array(children));
-    Json::Object(node)
+}
+
+impl Serialize for TreeJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        Node { domain: self.domain, tree: &self.tree }.serialize(s)
+    }
+}
+
+/// A plan's tree as one node: the single top-level task's tree, or, for several top-level
+/// tasks, a root named after the problem with branch `:problem`.
+pub struct PlanTreeJson<'a> {
+    domain: &'a Domain,
+    problem: &'a str,
+    trees: &'a [Tree],
+}
+
+impl<'a> PlanTreeJson<'a> {
+    /// The trees of a plan of `problem`.
+    pub fn new(domain: &'a Domain, problem: &'a str, trees: &'a [Tree]) -> Self {
+        PlanTreeJson { domain, problem, trees }
+    }
+}
+
+impl Serialize for PlanTreeJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self.trees {
+            [one] => Node { domain: self.domain, tree: one }.serialize(s),
+            many => {
+                let children = Children { domain: self.domain, trees: many };
+                let mut node = s.serialize_map(Some(3))?;
+                node.serialize_entry("task", &[self.problem])?;
+                node.serialize_entry("branch", ":problem")?;
+                node.serialize_entry("children", &children)?;
+                node.end()
+            }
+        }
+    }
+}
+
+struct Node<'a> {
+    domain: &'a Domain,
+    tree: &'a Tree,
+}
+
+impl Serialize for Node<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        // Once per tree level, inside serde: the stack may have to grow.
+        crate::stack::deep(|| match self.tree {
+            Tree::Action { task, .. } => IntentionJson { domain: self.domain, intention: task }.serialize(s),
+            Tree::Task { task, branch, children, .. } => {
+                let mut node = s.serialize_map(Some(4))?;
+                node.serialize_entry("task", &IntentionJson { domain: self.domain, intention: task })?;
+                node.serialize_entry("branch", branch)?;
+                node.serialize_entry("leaves", &self.tree.leaves())?;
+                node.serialize_entry("children", &Children { domain: self.domain, trees: children })?;
+                node.end()
+            }
+        })
+    }
+}
+
+struct Children<'a> {
+    domain: &'a Domain,
+    trees: &'a [Tree],
+}
+
+impl Serialize for Children<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq(self.trees.iter().map(|tree| Node { domain: self.domain, tree }))
+    }
+}
+
+/// `[name, arg…]` with `null` for unknown arguments, written by serde.
+struct IntentionJson<'a> {
+    domain: &'a Domain,
+    intention: &'a Intention,
+}
+
+impl Serialize for IntentionJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut items = s.serialize_seq(Some(1 + self.intention.args.len()))?;
+        items.serialize_element(&self.domain.tasks[self.intention.task.index()].name.as_str())?;
+        for a in self.intention.args.iter() {
+            items.serialize_element(a)?;
+        }
+        items.end()
+    }
 }
 
 /// A tree as indented text, one node per line.
