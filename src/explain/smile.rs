@@ -38,20 +38,52 @@ pub fn task_symbol(name: &str, action: bool) -> Symbol {
     Symbol::intern(&if action { format!("!{base}") } else { base })
 }
 
-fn state_facts(state: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> Option<Vec<Fact>> {
+/// The facts of a document's states, `(type ID TYPE)` and `(gripping ARM HELD)`: every state
+/// names the same objects and types again, so each name is interned once per document.
+struct StateFacts<'t> {
+    type_pred: Symbol,
+    gripping_pred: Symbol,
+    names: FxHashMap<&'t str, Value>,
+}
+
+impl<'t> StateFacts<'t> {
+    fn new() -> Self {
+        StateFacts {
+            type_pred: Symbol::intern("type"),
+            gripping_pred: Symbol::intern("gripping"),
+            names: FxHashMap::default(),
+        }
+    }
+
+    fn name(&mut self, name: &'t str) -> Value {
+        self.names.entry(name).or_insert_with(|| Value::Sym(Symbol::intern_canonical(name))).clone()
+    }
+
+    fn object(&mut self, id: &'t str, ty: &'t str) -> Fact {
+        Fact { pred: self.type_pred, args: Box::new([self.name(id), self.name(ty)]) }
+    }
+
+    /// Arms are numbered as in the args: 1.0 is the left arm, 2.0 the right.
+    fn gripping(&mut self, arm: usize, held: &'t str) -> Fact {
+        Fact { pred: self.gripping_pred, args: Box::new([Value::Float(arm as f64 + 1.0), self.name(held)]) }
+    }
+}
+
+fn state_facts<'t>(
+    state: &'t serde_json::Value,
+    made: &mut StateFacts<'t>,
+    shapes: &mut Shapes<'_, '_>,
+    at: &JsonPath,
+) -> Option<Vec<Fact>> {
     let objects = match state.get("objects").and_then(|o| o.as_object()) {
         Some(o) => o,
         None => return shapes.expect(&at.key("objects"), "an object of id → type"),
     };
     let mut facts = Vec::with_capacity(objects.len() + 2);
     let mut ok = true;
-    let type_pred = Symbol::intern("type");
     for (id, ty) in objects {
         match ty.as_str() {
-            Some(ty) => facts.push(Fact {
-                pred: type_pred,
-                args: Box::new([Value::Sym(Symbol::intern_canonical(id)), Value::Sym(Symbol::intern_canonical(ty))]),
-            }),
+            Some(ty) => facts.push(made.object(id, ty)),
             None => ok = shapes.expect::<()>(&at.key("objects").key(id), "a type name (a string)").is_some(),
         }
     }
@@ -61,14 +93,17 @@ fn state_facts(state: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &Json
     };
     for (arm, held) in gripping.iter().enumerate() {
         match held.as_str() {
-            Some(held) => facts.push(Fact {
-                pred: Symbol::intern("gripping"),
-                args: Box::new([Value::Float(arm as f64 + 1.0), Value::Sym(Symbol::intern_canonical(held))]),
-            }),
+            Some(held) => facts.push(made.gripping(arm, held)),
             None => ok = shapes.expect::<()>(&at.key("gripping").index(arm), "an object id or \"nothing\"").is_some(),
         }
     }
     ok.then_some(facts)
+}
+
+/// The observations of a demonstration's steps, an action's error located at its step.
+fn observe(domain: &Domain, steps: Vec<Step>, locator: &Locator<'_>) -> Result<Observations, Vec<ObservationError>> {
+    let step_at = |i: usize| locator.span(&JsonPath::root().key("steps").index(i));
+    with_states(domain, steps).map_err(|e| super::observations::locate_actions(e, &step_at))
 }
 
 fn args(step: &serde_json::Value, shapes: &mut Shapes<'_, '_>, at: &JsonPath) -> Option<Box<[Value]>> {
@@ -103,10 +138,11 @@ pub(crate) fn read(
         return Err(shapes.expect::<()>(&at, "an array of steps").map_or(shapes.errors, |_| Vec::new()));
     };
     let mut given: Vec<Option<Step>> = Vec::with_capacity(steps.len());
+    let mut made = StateFacts::new();
     for (i, step) in steps.iter().enumerate() {
         let at = at.index(i);
         let state = match step.get("state") {
-            Some(state) => state_facts(state, &mut shapes, &at.key("state")),
+            Some(state) => state_facts(state, &mut made, &mut shapes, &at.key("state")),
             None => shapes.expect(&at.key("state"), "a state"),
         };
         let name = name(step, &mut shapes, &at);
@@ -120,8 +156,7 @@ pub(crate) fn read(
             let steps = steps
                 .into_iter()
                 .map(|(facts, action)| (super::observations::with_background(background, facts), action));
-            let step_at = |i: usize| locator.span(&JsonPath::root().key("steps").index(i));
-            with_states(domain, steps.collect()).map_err(|e| super::observations::locate_actions(e, &step_at))
+            observe(domain, steps.collect(), locator)
         }
         _ => Err(shapes.errors),
     }
@@ -203,29 +238,18 @@ pub(crate) fn read_text(
     if demo.steps.is_empty() {
         return None;
     }
-    let (type_pred, gripping_pred) = (Symbol::intern("type"), Symbol::intern("gripping"));
-    // Every state names the same objects and types again: each name is interned once.
-    let mut names: FxHashMap<&str, Value> = FxHashMap::default();
-    let mut sym = |name| names.entry(name).or_insert_with(|| Value::Sym(Symbol::intern_canonical(name))).clone();
+    let mut made = StateFacts::new();
     let mut steps = Vec::with_capacity(demo.steps.len());
     for step in &demo.steps {
         let mut facts = Vec::with_capacity(background.len() + step.state.objects.0.len() + 2);
         facts.extend_from_slice(background);
-        for (id, ty) in &step.state.objects.0 {
-            let args = [sym(id.as_ref()), sym(ty.as_ref())];
-            facts.push(Fact { pred: type_pred, args: Box::new(args) });
-        }
-        for (arm, held) in step.state.gripping.iter().enumerate() {
-            let args = [Value::Float(arm as f64 + 1.0), sym(held.as_ref())];
-            facts.push(Fact { pred: gripping_pred, args: Box::new(args) });
-        }
+        facts.extend(step.state.objects.0.iter().map(|(id, ty)| made.object(id, ty)));
+        facts.extend(step.state.gripping.iter().enumerate().map(|(arm, held)| made.gripping(arm, held)));
         let args: Box<[Value]> = step.args.iter().map(Value::from_json_with_matrices).collect::<Result<_, _>>().ok()?;
         steps.push((facts, (task_symbol(&step.task, true), args, None)));
     }
-    Some(with_states(domain, steps).map_err(|e| {
-        let locator = Locator::new(text);
-        super::observations::locate_actions(e, &|i| locator.span(&JsonPath::root().key("steps").index(i)))
-    }))
+    // Spans are found (the text parsed again, with positions) only for an error.
+    Some(observe(domain, steps, &Locator::new(text)))
 }
 
 /// The demonstration's ground truth as intentions of the domain: an element names an action
