@@ -2,7 +2,8 @@
 
 use serde_json::Value as Json;
 
-use super::plan::{self, action_json, plan_tree_json};
+use super::plan::{self, action_json};
+use super::trees::PlanTreeJson;
 use super::trees::{intention_json, intention_text, tree_dot};
 use crate::imitation::Imitation;
 use crate::ir::{Domain, Value};
@@ -73,7 +74,7 @@ impl View<'_> {
         let plan = im.outcome.plans.first().map(|p| {
             serde_json::json!({
                 "actions": p.actions.iter().map(|a| action_json(self.domain, a)).collect::<Vec<_>>(),
-                "tree": plan_tree_json(self.domain, "imitation", &p.trees),
+                "tree": PlanTreeJson::new(self.domain, "imitation", &p.trees),
             })
         });
         let mut doc = serde_json::json!({

@@ -35,12 +35,6 @@ fn fact_json(f: &Fact) -> Json {
     Json::Array(items)
 }
 
-/// The tree of a plan as one NODE: the single top-level task's tree, or, for several top-level
-/// tasks, a root named after the problem with branch `:problem`.
-pub fn plan_tree_json<'a>(domain: &'a Domain, problem: &'a str, trees: &'a [Tree]) -> PlanTreeJson<'a> {
-    PlanTreeJson::new(domain, problem, trees)
-}
-
 impl<'a> View<'a> {
     /// Readable text.
     pub fn text(&self) -> String {
@@ -114,7 +108,7 @@ impl<'a> View<'a> {
                 .iter()
                 .map(|p| PlanEntry {
                     actions: p.actions.iter().map(|a| action_json(self.domain, a)).collect(),
-                    tree: plan_tree_json(self.domain, self.problem, &p.trees),
+                    tree: PlanTreeJson::new(self.domain, self.problem, &p.trees),
                     cost: p.cost,
                     final_state: p.final_state.as_ref().map(|s| s.iter().map(fact_json).collect()),
                 })
@@ -203,7 +197,7 @@ pub fn session_json(domain: &Domain, problem: &crate::ir::Problem, session: &cra
     serde_json::json!({
         "id": format!("session-{:05}", session.number),
         "goal": goal,
-        "tree": plan_tree_json(domain, &problem.name.as_str(), &plan.trees),
+        "tree": PlanTreeJson::new(domain, &problem.name.as_str(), &plan.trees),
         "actions": plan.actions.iter().map(|a| action_json(domain, a)).collect::<Vec<_>>(),
         "init": problem.facts.iter().map(fact_json).collect::<Vec<_>>(),
         "interleaved": session.interleaved,

@@ -23,11 +23,7 @@ pub fn intention_text(domain: &Domain, i: &Intention) -> String {
 
 /// `[name, arg…]` with `null` for unknown arguments.
 pub fn intention_json(domain: &Domain, i: &Intention) -> Json {
-    let mut items = vec![Json::String(domain.tasks[i.task.index()].name.to_string())];
-    items.extend(
-        i.args.iter().map(|a| a.as_ref().map_or(Json::Null, |v| serde_json::to_value(v).unwrap_or(Json::Null))),
-    );
-    Json::Array(items)
+    serde_json::to_value(IntentionJson { domain, intention: i }).unwrap_or(Json::Null)
 }
 
 /// A tree in the planner's format: `[name, arg…]` for an action,
