@@ -5,7 +5,9 @@
 //! combination of child nodes is therefore examined exactly once (the semi-naive property),
 //! except single-child causes within the span, which are closed over with a worklist until
 //! nothing new appears. Child sequences are enumerated by walking the CAUSES prefix trie, so a
-//! sequence that starts like no child list of any method is never extended.
+//! sequence that starts like no child list of any method is never extended; and each is walked
+//! once, from its first child as soon as that child's span is complete (the nodes after it all
+//! are), then kept for the span it covers.
 
 use std::ops::Range;
 
@@ -269,6 +271,7 @@ pub fn build(cx: &Cx<'_>, budget: Budget, prefix: bool) -> (Table, Option<Interr
         found: Vec::with_capacity(8),
         current: Vec::with_capacity(16),
         chosen: Vec::with_capacity(cx.causes.max_len),
+        waiting: vec![Vec::new(); n + 1],
         complete_to: if prefix { vec![NodeId::MAX; n + 1] } else { Vec::new() },
         ticks: 0,
         j: 0,
@@ -296,6 +299,10 @@ struct Builder<'a, 'c> {
     current: Vec<NodeId>,
     /// The child sequence being extended.
     chosen: Vec<NodeId>,
+    /// For the current start, by end: the child sequences of two or more nodes over that span
+    /// that spell some entry's children, with the trie position they reach, in the order their
+    /// nodes were created (first child first), as the trie walk found them.
+    waiting: Vec<Vec<(Prefix, Children)>>,
     /// With `prefix`, for each start, where its run of complete nodes ends: its unfinished
     /// nodes follow them (`NodeId::MAX` while there are none), and are no children of a
     /// complete node. Empty without `prefix`, as there are no unfinished nodes.
@@ -316,14 +323,14 @@ impl Builder<'_, '_> {
             for k in j + 1..=n {
                 (self.j, self.k) = (j, k);
                 self.current.clear();
+                let created = self.table.nodes.len() as NodeId;
                 if k == j + 1 {
                     let w = &cx.obs.actions[j];
                     let intention = Intention { task: w.task, args: w.args.iter().cloned().map(Some).collect() };
                     let id = insert(&mut self.table, intention, (j as u32, k as u32), None, None, false);
                     self.current.push(id);
                 }
-                // Combinations of two or more children, all from complete shorter spans.
-                self.combinations(j, cx.causes.root())?;
+                self.combinations(k)?;
                 // Single-child causes within the span, until nothing new appears.
                 let mut i = 0;
                 while i < self.current.len() {
@@ -335,6 +342,15 @@ impl Builder<'_, '_> {
                         self.derive(entry, &[child])?;
                     }
                 }
+                // The span's nodes are complete: each may be the first child of longer spans.
+                for first in created..self.table.nodes.len() as NodeId {
+                    let task = self.table.node(first).intention.task;
+                    let Some(prefix) = cx.causes.step(cx.causes.root(), task) else { continue };
+                    self.chosen.push(first);
+                    let walked = self.walk(k, prefix);
+                    self.chosen.pop();
+                    walked?;
+                }
             }
             if self.prefix {
                 self.complete_to[j] = self.table.by_start[j].end;
@@ -345,19 +361,28 @@ impl Builder<'_, '_> {
         Ok(())
     }
 
+    /// Derives the parents of the sequences of two or more children over the span `[j, k)`, all
+    /// from complete shorter spans, that the walks from their first children left for it.
+    fn combinations(&mut self, k: usize) -> Result<(), Interrupted> {
+        let waiting = std::mem::take(&mut self.waiting[k]);
+        let entries = |prefix: Prefix| self.cx.causes.entries_at(prefix);
+        let derived = waiting.iter().try_for_each(|(prefix, children)| {
+            entries(*prefix).iter().try_for_each(|&entry| self.derive(entry, children))
+        });
+        // Keep the buffer's room for the next start.
+        self.waiting[k] = waiting;
+        self.waiting[k].clear();
+        derived
+    }
+
     /// Extends `chosen`, which covers `[j, p)`, by every node starting at `p` that the CAUSES
-    /// trie allows after `prefix`, deriving parents once the span is covered.
-    fn combinations(&mut self, p: usize, prefix: Prefix) -> Result<(), Interrupted> {
-        let (cx, j, k) = (self.cx, self.j, self.k);
-        if p == k {
-            if self.chosen.len() >= 2 {
-                // `derive` reads the children while it changes the table: lend them out.
-                let children = std::mem::take(&mut self.chosen);
-                let derived = cx.causes.entries_at(prefix).iter().try_for_each(|&entry| self.derive(entry, &children));
-                self.chosen = children;
-                derived?;
-            }
-            return Ok(());
+    /// trie allows after `prefix`, keeping each sequence of two or more that spells some entry's
+    /// children for the span it covers. The nodes after `j` are complete, so each sequence is
+    /// walked once however many spans are completed after it.
+    fn walk(&mut self, p: usize, prefix: Prefix) -> Result<(), Interrupted> {
+        let cx = self.cx;
+        if self.chosen.len() >= 2 && !cx.causes.entries_at(prefix).is_empty() {
+            self.waiting[p].push((prefix, Children::from_slice(&self.chosen)));
         }
         if self.chosen.len() == cx.causes.max_len || !cx.causes.extends(prefix) {
             return Ok(());
@@ -366,20 +391,13 @@ impl Builder<'_, '_> {
         if self.ticks.is_multiple_of(1024) && self.budget.deadline.passed() {
             return Err(Interrupted::TimedOut);
         }
-        // The nodes at `p` do not change while span `[j, k)` is built, except at `p == j`, where
-        // only nodes ending at `k` are added, and those are skipped.
         let run = self.table.starting_at(p);
         let complete = self.complete_to.get(p).map_or(run.end, |&to| run.end.min(to));
         for child in run.start..complete {
             let node = self.table.node(child);
-            let end = node.end as usize;
-            // A single child spanning the whole span is a unary cause, closed over separately.
-            if end > k || (p == j && end == k) {
-                continue;
-            }
             let Some(next) = cx.causes.step(prefix, node.intention.task) else { continue };
             self.chosen.push(child);
-            let r = self.combinations(end, next);
+            let r = self.walk(node.end as usize, next);
             self.chosen.pop();
             r?;
         }
