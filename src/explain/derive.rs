@@ -167,11 +167,7 @@ fn parents_in(
                         Err(err) => return Stop::fail(err),
                     }
                 }
-                let observed = e.elided.iter().filter(|(i, _)| place.observed(*i));
-                let empty = observed.map(|(_, template)| {
-                    template.args.iter().map(|t| eval.try_value(env, t, base)).collect::<Result<Args, _>>()
-                });
-                let empty = match empty.collect::<Result<Box<[Args]>, _>>() {
+                let empty = match elided_args(&eval, env, e, base, place) {
                     Ok(empty) => empty,
                     Err(err) => return Stop::fail(err),
                 };
@@ -207,6 +203,22 @@ fn parents_in(
         ControlFlow::Break(Stop::Error(err)) => Err(*err),
         _ => Ok(()),
     }
+}
+
+/// The arguments of the entry's elided children that are observed empty.
+fn elided_args(
+    eval: &Evaluator<'_>,
+    env: &Env,
+    e: &CauseEntry,
+    base: usize,
+    place: &Place<'_>,
+) -> Result<Box<[Args]>, EvalError> {
+    // Most entries elide nothing: no collecting then.
+    if e.elided.is_empty() {
+        return Ok(Box::default());
+    }
+    let observed = e.elided.iter().filter(|(i, _)| place.observed(*i));
+    observed.map(|(_, template)| template.args.iter().map(|t| eval.try_value(env, t, base)).collect()).collect()
 }
 
 /// Leaves unknown the arguments of `merged` that `other` gives another value.
