@@ -150,59 +150,69 @@ fn parents_in(
     let eval = Evaluator::new(cx.domain, &cx.obs.states[at]);
     let eval = if place.pending_after.is_some() { eval.open_head(base, &method.head) } else { eval };
     let mark = env.mark();
-    let flow = elided(cx, env, e, slots, m.early, base, 0, &mut |env| {
-        eval.satisfy(env, &branch.pre, base, &mut |env| {
-            for (t, v) in m.deferred {
-                match eval.value(env, t, base) {
-                    Ok(x) if x == **v => {}
-                    Ok(_) => return ControlFlow::Continue(()),
-                    Err(err) => return Stop::fail(err),
-                }
+    let mut found = |env: &mut Env| found(&eval, env, m, place, out);
+    let mut checked = |env: &mut Env| {
+        for (t, v) in m.deferred {
+            match eval.value(env, t, base) {
+                Ok(x) if x == **v => {}
+                Ok(_) => return ControlFlow::Continue(()),
+                Err(err) => return Stop::fail(err),
             }
-            elided(cx, env, e, slots, m.late, base, 0, &mut |env| {
-                let mut args = IntentionArgs::with_capacity(method.head.len());
-                for t in method.head.iter() {
-                    match eval.try_value(env, t, base) {
-                        Ok(v) => args.push(v),
-                        Err(err) => return Stop::fail(err),
-                    }
-                }
-                let empty = match elided_args(&eval, env, e, base, place) {
-                    Ok(empty) => empty,
-                    Err(err) => return Stop::fail(err),
-                };
-                match earlier_branch_holds(&eval, env, e, &args, place.pending_after.is_some()) {
-                    Ok(true) => {}
-                    Ok(false) => {
-                        let parent = Parent { args, empty };
-                        if place.pending_after.is_some() {
-                            // Unfinished: one parent, with the arguments the satisfiers do not
-                            // agree on unknown; once every argument the children leave open is
-                            // unknown, further satisfiers change nothing.
-                            let Some(merged) = out.first_mut() else {
-                                out.push(parent);
-                                return ControlFlow::Continue(());
-                            };
-                            merge(merged, &parent);
-                            if merged.args.iter().zip(m.fixed).all(|(a, f)| *f || a.is_none()) {
-                                merged.empty.iter_mut().flat_map(|a| a.iter_mut()).for_each(|a| *a = None);
-                                return ControlFlow::Break(Stop::Done);
-                            }
-                        } else if !out.contains(&parent) {
-                            out.push(parent);
-                        }
-                    }
-                    Err(err) => return Stop::fail(err),
-                }
-                ControlFlow::Continue(())
-            })
-        })
-    });
+        }
+        // Most entries have no elided child to check: no detour through `elided` then.
+        if m.late.is_empty() { found(env) } else { elided(cx, env, e, slots, m.late, base, 0, &mut found) }
+    };
+    let flow = if m.early.is_empty() {
+        eval.satisfy(env, &branch.pre, base, &mut checked)
+    } else {
+        elided(cx, env, e, slots, m.early, base, 0, &mut |env| eval.satisfy(env, &branch.pre, base, &mut checked))
+    };
     env.undo(mark);
     match flow {
         ControlFlow::Break(Stop::Error(err)) => Err(*err),
         _ => Ok(()),
     }
+}
+
+/// Adds the parent the bindings in place give, unless an earlier branch holds for it.
+fn found(eval: &Evaluator<'_>, env: &mut Env, m: &Matched<'_>, place: &Place<'_>, out: &mut Vec<Parent>) -> Flow {
+    let (e, base) = (m.e, m.base);
+    let method = &eval.domain.methods[e.method.index()];
+    let mut args = IntentionArgs::with_capacity(method.head.len());
+    for t in method.head.iter() {
+        match eval.try_value(env, t, base) {
+            Ok(v) => args.push(v),
+            Err(err) => return Stop::fail(err),
+        }
+    }
+    let empty = match elided_args(eval, env, e, base, place) {
+        Ok(empty) => empty,
+        Err(err) => return Stop::fail(err),
+    };
+    match earlier_branch_holds(eval, env, e, &args, place.pending_after.is_some()) {
+        Ok(true) => {}
+        Ok(false) => {
+            let parent = Parent { args, empty };
+            if place.pending_after.is_some() {
+                // Unfinished: one parent, with the arguments the satisfiers do not agree on
+                // unknown; once every argument the children leave open is unknown, further
+                // satisfiers change nothing.
+                let Some(merged) = out.first_mut() else {
+                    out.push(parent);
+                    return ControlFlow::Continue(());
+                };
+                merge(merged, &parent);
+                if merged.args.iter().zip(m.fixed).all(|(a, f)| *f || a.is_none()) {
+                    merged.empty.iter_mut().flat_map(|a| a.iter_mut()).for_each(|a| *a = None);
+                    return ControlFlow::Break(Stop::Done);
+                }
+            } else if !out.contains(&parent) {
+                out.push(parent);
+            }
+        }
+        Err(err) => return Stop::fail(err),
+    }
+    ControlFlow::Continue(())
 }
 
 /// The arguments of the entry's elided children that are observed empty.
