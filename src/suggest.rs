@@ -5,29 +5,53 @@ use smallvec::SmallVec;
 /// The candidate closest to `name`, if it is close enough to be a plausible typo: a few
 /// insertions, deletions, substitutions or swaps, fewer for short names.
 pub fn closest<S: AsRef<str>>(name: &str, candidates: impl IntoIterator<Item = S>) -> Option<S> {
-    let letters = Letters::of(name);
-    let len = letters.0.len();
-    let allowed = match len {
-        0..=4 => 1,
-        5..=8 => 2,
-        _ => 3,
-    };
-    let mut best: Option<(usize, S)> = None;
-    for candidate in candidates {
-        // Each edit changes the length by at most one, and the letters by at most one each
-        // way: a candidate further off than `allowed` in either cannot be close, and costs no
-        // distance computation (which allocates).
-        if candidate.as_ref().chars().count().abs_diff(len) > allowed
-            || letters.apart(&Letters::of(candidate.as_ref())) > allowed
-        {
-            continue;
-        }
-        let d = strsim::osa_distance(name, candidate.as_ref());
-        if d > 0 && d <= allowed && best.as_ref().is_none_or(|(b, _)| d < *b) {
-            best = Some((d, candidate));
-        }
+    let mut candidates = Candidates::new(candidates);
+    let i = candidates.closest_index(name)?;
+    Some(candidates.0.swap_remove(i).0)
+}
+
+/// Candidate names read once, for looking up many names among the same ones (each predicate
+/// nothing produces against every one that is produced).
+pub struct Candidates<S>(Vec<(S, usize, Letters)>);
+
+impl<S: AsRef<str>> Candidates<S> {
+    /// The names, each with its length and letters.
+    pub fn new(names: impl IntoIterator<Item = S>) -> Self {
+        let with_letters = |s: S| {
+            let letters = Letters::of(s.as_ref());
+            (s, letters.0.len(), letters)
+        };
+        Candidates(names.into_iter().map(with_letters).collect())
     }
-    best.map(|(_, c)| c)
+
+    /// The candidate closest to `name`, as [`closest`] finds it.
+    pub fn closest(&self, name: &str) -> Option<&S> {
+        self.closest_index(name).map(|i| &self.0[i].0)
+    }
+
+    fn closest_index(&self, name: &str) -> Option<usize> {
+        let letters = Letters::of(name);
+        let len = letters.0.len();
+        let allowed = match len {
+            0..=4 => 1,
+            5..=8 => 2,
+            _ => 3,
+        };
+        let mut best: Option<(usize, usize)> = None;
+        for (i, (candidate, chars, theirs)) in self.0.iter().enumerate() {
+            // Each edit changes the length by at most one, and the letters by at most one each
+            // way: a candidate further off than `allowed` in either cannot be close, and costs
+            // no distance computation (which allocates).
+            if chars.abs_diff(len) > allowed || letters.apart(theirs) > allowed {
+                continue;
+            }
+            let d = strsim::osa_distance(name, candidate.as_ref());
+            if d > 0 && d <= allowed && best.is_none_or(|(b, _)| d < b) {
+                best = Some((d, i));
+            }
+        }
+        best.map(|(_, i)| i)
+    }
 }
 
 /// A name's characters, sorted: a multiset that two names are compared by in one merge.
@@ -63,7 +87,7 @@ impl Letters {
 
 #[cfg(test)]
 mod tests {
-    use super::closest;
+    use super::{Candidates, closest};
 
     #[test]
     fn typos_are_found_and_distant_names_are_not() {
@@ -75,5 +99,14 @@ mod tests {
         assert_eq!(closest("table-on", known), None, "same letters, far apart");
         assert_eq!(closest("clear", known), None, "the name itself is no suggestion");
         assert_eq!(closest("xyzzy", known), None);
+    }
+
+    #[test]
+    fn candidates_read_once_answer_as_closest_does() {
+        let known = ["on-table", "clear", "holding", "hand-empty", "état"];
+        let candidates = Candidates::new(known);
+        for name in ["ontable", "claer", "holdnig", "etat", "table-on", "clear", "xyzzy", ""] {
+            assert_eq!(candidates.closest(name).copied(), closest(name, known), "{name}");
+        }
     }
 }

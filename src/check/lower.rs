@@ -10,7 +10,7 @@ use super::{CheckError, Checked};
 use crate::hooks::{Hook, HookKind, Hooks};
 use crate::ir::{self, HookId, PredId, Symbol, TaskId, TaskKind, Term, VarId, Vars};
 use crate::source::{Language, Span, TYPE_PREDICATE};
-use crate::suggest::closest;
+use crate::suggest::{Candidates, closest};
 use crate::syntax::ast;
 
 /// Checks a domain and lowers it to IR. `facts` are the (predicate, arity) pairs of the
@@ -472,18 +472,15 @@ impl<'a> Lowerer<'a> {
     /// since they may well come from the initial states.
     fn warn_unproduced(&mut self, states_known: bool, domain: &ast::Domain) {
         let mut from_states = Vec::new();
+        let produced = self.predicates.iter().zip(&self.produced).filter(|&(_, &produced)| produced);
+        // The name itself is never suggested (`closest` wants an edit at least).
+        let produced = Candidates::new(produced.map(|(q, _)| q.name.as_str()));
         for (i, p) in self.predicates.iter().enumerate() {
             if self.produced[i] {
                 continue;
             }
             let Some(span) = self.used_at[i] else { continue };
-            let similar = self
-                .predicates
-                .iter()
-                .enumerate()
-                .filter(|&(j, q)| self.produced[j] && q.name != p.name)
-                .map(|(_, q)| q.name.as_str());
-            let help = match closest(&p.name.as_str(), similar) {
+            let help = match produced.closest(&p.name.as_str()) {
                 Some(s) => format!("did you mean `{s}`?"),
                 None if !states_known => {
                     from_states.push(format!("{}/{}", p.name, p.arity));
