@@ -56,7 +56,12 @@ impl Style {
 /// Renders one diagnostic against its source.
 pub fn render(diagnostic: &dyn Diagnostic, source: &Source, style: Style) -> String {
     let theme = if style.fancy { GraphicalTheme::unicode() } else { GraphicalTheme::none() };
-    let handler = GraphicalReportHandler::new_themed(theme).with_width(style.width).with_links(false);
+    // Names of SHOP domains are hyphenated (`tree-blocking-road`): a line breaks between
+    // words, never inside a name at one of its hyphens.
+    let handler = GraphicalReportHandler::new_themed(theme)
+        .with_width(style.width)
+        .with_links(false)
+        .with_word_splitter(textwrap::WordSplitter::NoHyphenation);
     let labels = primary_first(diagnostic);
     let snippet = snippet::Snippet::new(source, &labels);
     // The first label is the one the header's position refers to.
