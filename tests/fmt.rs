@@ -9,7 +9,7 @@ use htnc::Source;
 use htnc::output::tables;
 use htnc::syntax::format::format;
 use htnc::syntax::tokens::{TokenKind, tokens};
-use htnc::syntax::{Sexp, SexpKind, parse_sexps};
+use htnc::syntax::{Arena, Sexp, SexpKind, parse_sexps};
 use proptest::prelude::*;
 
 fn htn_files() -> Vec<PathBuf> {
@@ -26,7 +26,8 @@ fn forms(text: &str) -> Vec<String> {
             kind => format!("{kind:?}"),
         }
     }
-    let (sexps, errors) = parse_sexps(&Source::new("f.htn", text));
+    let (source, arena) = (Source::new("f.htn", text), Arena::default());
+    let (sexps, errors) = parse_sexps(&source, &arena);
     assert!(errors.is_empty(), "{errors:?}");
     sexps.iter().map(shape).collect()
 }

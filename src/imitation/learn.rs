@@ -131,7 +131,8 @@ pub fn learn(
 
 /// The byte offset of the `)` closing the item list of `(defdomain NAME (ITEM…))`.
 fn items_close(text: &str, name: Symbol) -> Option<usize> {
-    let (forms, _) = crate::syntax::parse_sexps(&crate::Source::new("domain", text));
+    let (source, arena) = (crate::Source::new("domain", text), crate::syntax::Arena::default());
+    let (forms, _) = crate::syntax::parse_sexps(&source, &arena);
     forms.iter().find_map(|f| {
         let items = f.as_list()?;
         let head = items.first()?.as_symbol()?;

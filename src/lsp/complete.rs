@@ -11,7 +11,7 @@ use lsp_types::{
 use super::index::NameKind;
 use super::workspace::{File, Workspace};
 use crate::source::{Source, Span};
-use crate::syntax::{Sexp, SexpKind, parse_sexps};
+use crate::syntax::{Arena, Sexp, SexpKind, parse_sexps};
 
 /// What may be written at the cursor.
 #[derive(Debug, PartialEq, Eq)]
@@ -120,12 +120,13 @@ fn variables(file: &File, offset: u32) -> Vec<String> {
 
 /// The context of the cursor at the end of `text`, where `word` is being typed.
 fn context(text: &str, word: &str) -> Context {
-    let (sexps, _) = parse_sexps(&Source::new("completion.htn", text));
+    let (source, arena) = (Source::new("completion.htn", text), Arena::default());
+    let (sexps, _) = parse_sexps(&source, &arena);
     // The lists still open at the cursor, outermost first.
     let mut path: Vec<&[Sexp]> = Vec::new();
     let mut level: &[Sexp] = &sexps;
     while let Some(last) = level.last() {
-        let SexpKind::List(items) = &last.kind else { break };
+        let SexpKind::List(items) = last.kind else { break };
         if text[..last.span.end as usize].ends_with(')') {
             break;
         }
@@ -177,7 +178,7 @@ fn context(text: &str, word: &str) -> Context {
 fn method_part(form: &[Sexp], k: usize) -> Context {
     let mut i = 2;
     while i < form.len().max(k + 1) {
-        let labelled = form.get(i).is_some_and(|s| matches!(&s.kind, SexpKind::Symbol(x) if x != "nil"));
+        let labelled = form.get(i).is_some_and(|s| matches!(s.kind, SexpKind::Symbol(x) if x != "nil"));
         let pre = i + usize::from(labelled);
         if k < pre {
             return Context::Argument;

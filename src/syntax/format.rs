@@ -32,7 +32,7 @@ pub fn format_source(source: &Source) -> Result<String, Unformattable> {
     if language == Language::Hddl {
         return Err(Unformattable::Language(language));
     }
-    let (_, errors) = super::parse_sexps(source);
+    let (_, errors) = super::parse_sexps(source, &super::Arena::default());
     if !errors.is_empty() {
         return Err(Unformattable::Syntax(errors));
     }

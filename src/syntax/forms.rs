@@ -59,10 +59,10 @@ fn name(sexp: &Sexp, what: &str, errors: &mut Vec<SyntaxError>) -> Option<Name> 
 
 /// `nil` is SHOP's empty list.
 fn is_nil(sexp: &Sexp) -> bool {
-    matches!(&sexp.kind, SexpKind::Symbol(s) if s == "nil")
+    matches!(sexp.kind, SexpKind::Symbol(s) if s == "nil")
 }
 
-fn list_items(sexp: &Sexp) -> Option<&[Sexp]> {
+fn list_items<'a>(sexp: &Sexp<'a>) -> Option<&'a [Sexp<'a>]> {
     if is_nil(sexp) { Some(&[]) } else { sexp.as_list() }
 }
 
@@ -242,9 +242,9 @@ fn read_branches<B>(
         return None;
     }
     while !rest.is_empty() {
-        let label = match &rest[0].kind {
+        let label = match rest[0].kind {
             SexpKind::Symbol(s) if s != "nil" => {
-                let l = Name { text: s.clone(), span: rest[0].span };
+                let l = Name { text: s.into(), span: rest[0].span };
                 rest = &rest[1..];
                 Some(l)
             }
@@ -297,11 +297,11 @@ fn read_terms(sexps: &[Sexp], errors: &mut Vec<SyntaxError>) -> Option<Vec<Term>
 }
 
 fn read_term(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Term> {
-    Some(match &sexp.kind {
-        SexpKind::Variable(v) => Term::Var(Name { text: v.clone(), span: sexp.span }),
-        SexpKind::Symbol(s) | SexpKind::String(s) => Term::Symbol(Name { text: s.clone(), span: sexp.span }),
-        SexpKind::Int(i) => Term::Int(*i, sexp.span),
-        SexpKind::Float(f) => Term::Float(*f, sexp.span),
+    Some(match sexp.kind {
+        SexpKind::Variable(v) => Term::Var(Name { text: v.into(), span: sexp.span }),
+        SexpKind::Symbol(s) | SexpKind::String(s) => Term::Symbol(Name { text: s.into(), span: sexp.span }),
+        SexpKind::Int(i) => Term::Int(i, sexp.span),
+        SexpKind::Float(f) => Term::Float(f, sexp.span),
         SexpKind::List(_) => Term::Call(read_call(sexp, errors)?),
     })
 }
@@ -421,8 +421,8 @@ fn read_literal(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Cond> {
             if !arity(2, "(assign ?VAR TERM)", errors) {
                 return None;
             }
-            let var = match &args[0].kind {
-                SexpKind::Variable(v) => Name { text: v.clone(), span: args[0].span },
+            let var = match args[0].kind {
+                SexpKind::Variable(v) => Name { text: v.into(), span: args[0].span },
                 _ => {
                     errors.push(unexpected("a variable to assign to", &args[0], None));
                     return None;
@@ -434,8 +434,8 @@ fn read_literal(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Cond> {
             if !arity(1, "(bound ?VAR)", errors) {
                 return None;
             }
-            match &args[0].kind {
-                SexpKind::Variable(v) => Some(Cond::Bound(Name { text: v.clone(), span: args[0].span }, span)),
+            match args[0].kind {
+                SexpKind::Variable(v) => Some(Cond::Bound(Name { text: v.into(), span: args[0].span }, span)),
                 _ => {
                     errors.push(unexpected(
                         "a variable",
@@ -467,8 +467,8 @@ fn read_var_list(sexp: &Sexp, errors: &mut Vec<SyntaxError>) -> Option<Vec<Name>
     };
     let mut out = Vec::new();
     for item in items {
-        match &item.kind {
-            SexpKind::Variable(v) => out.push(Name { text: v.clone(), span: item.span }),
+        match item.kind {
+            SexpKind::Variable(v) => out.push(Name { text: v.into(), span: item.span }),
             _ => {
                 errors.push(unexpected("a variable", item, None));
                 return None;

@@ -8,7 +8,7 @@ use proptest::prelude::*;
 
 use super::error::SyntaxError;
 use super::scan::MAX_NESTING;
-use super::sexp::{Sexp, SexpKind, atom, parse_sexps, scanned, unescape};
+use super::sexp::{Arena, Sexp, SexpKind, atom, parse_sexps, scanned, unescape};
 use crate::source::{Span, canonical};
 
 #[derive(Parser)]
@@ -16,14 +16,18 @@ use crate::source::{Span, canonical};
 struct HtnParser;
 
 /// The grammar's reading of a text: pest's parse tree converted as the reader builds its own.
-fn grammar_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
+fn grammar_sexps<'a>(text: &'a str, arena: &'a Arena, errors: &mut Vec<SyntaxError>) -> Vec<Sexp<'a>> {
     // The pre-scan guards pest's recursion and its backtracking on an unclosed `#|`.
     let Some(text) = scanned(text, errors) else { return Vec::new() };
     let file = HtnParser::parse(Rule::file, text).expect("the grammar accepts every text").next();
-    file.into_iter().flat_map(|file| file.into_inner()).filter_map(|pair| convert(pair, errors)).collect()
+    file.into_iter().flat_map(|file| file.into_inner()).filter_map(|pair| convert(pair, arena, errors)).collect()
 }
 
-fn convert(pair: pest::iterators::Pair<'_, Rule>, errors: &mut Vec<SyntaxError>) -> Option<Sexp> {
+fn convert<'a>(
+    pair: pest::iterators::Pair<'a, Rule>,
+    arena: &'a Arena,
+    errors: &mut Vec<SyntaxError>,
+) -> Option<Sexp<'a>> {
     let s = pair.as_span();
     let span = Span::new(s.start(), s.end());
     let opening = |width: usize| Span::new(s.start(), s.start() + width);
@@ -32,17 +36,17 @@ fn convert(pair: pest::iterators::Pair<'_, Rule>, errors: &mut Vec<SyntaxError>)
             let mut items = Vec::new();
             for inner in pair.into_inner() {
                 if inner.as_rule() != Rule::close {
-                    items.extend(convert(inner, errors));
+                    items.extend(convert(inner, arena, errors));
                 } else if inner.as_str().is_empty() {
                     errors.push(SyntaxError::UnclosedList { span: opening(1) });
                 }
             }
-            SexpKind::List(items)
+            SexpKind::List(arena.list(items.into_iter()))
         }
-        Rule::atom => atom(pair.as_str(), span, errors)?,
+        Rule::atom => atom(pair.as_str(), arena, span, errors)?,
         Rule::string => {
             let raw = pair.into_inner().next().map_or("", |p| p.as_str());
-            SexpKind::String(canonical(&unescape(raw)).into())
+            SexpKind::String(arena.name(std::borrow::Cow::Owned(canonical(&unescape(raw)))))
         }
         Rule::stray_close => {
             errors.push(SyntaxError::StrayClose { span });
@@ -64,8 +68,9 @@ fn convert(pair: pest::iterators::Pair<'_, Rule>, errors: &mut Vec<SyntaxError>)
 
 fn assert_same_reading(name: &str, text: &str) {
     let (mut by_reader, mut by_grammar) = (Vec::new(), Vec::new());
-    let read = parse_sexps(text, &mut by_reader);
-    let parsed = grammar_sexps(text, &mut by_grammar);
+    let (reader_arena, grammar_arena) = (Arena::default(), Arena::default());
+    let read = parse_sexps(text, &reader_arena, &mut by_reader);
+    let parsed = grammar_sexps(text, &grammar_arena, &mut by_grammar);
     assert_eq!(read, parsed, "{name}: the reader's trees differ from the grammar's");
     assert_eq!(by_reader, by_grammar, "{name}: the reader's errors differ from the grammar's");
 }

@@ -17,7 +17,7 @@ pub mod tokens;
 
 pub use crate::source::canonical;
 pub use error::SyntaxError;
-pub use sexp::{Sexp, SexpKind};
+pub use sexp::{Arena, Sexp, SexpKind};
 
 use crate::source::{Language, Source};
 
@@ -34,7 +34,8 @@ pub struct Parsed {
 /// HDDL).
 pub fn parse(source: &Source) -> Parsed {
     let mut errors = Vec::new();
-    let sexps = sexp::parse_sexps(&source.text, &mut errors);
+    let arena = Arena::default();
+    let sexps = sexp::parse_sexps(&source.text, &arena, &mut errors);
     let file = match source.language() {
         Language::Hddl => hddl::read_file(&sexps, &source.text, &mut errors),
         language => forms::read_file(&sexps, language, &mut errors),
@@ -43,10 +44,10 @@ pub fn parse(source: &Source) -> Parsed {
     Parsed { file, errors }
 }
 
-/// Parses a text into raw s-expressions (for hand-written observation files).
-pub fn parse_sexps(source: &Source) -> (Vec<Sexp>, Vec<SyntaxError>) {
+/// Parses a text into raw s-expressions (for hand-written observation files), in `arena`.
+pub fn parse_sexps<'a>(source: &'a Source, arena: &'a Arena) -> (Vec<Sexp<'a>>, Vec<SyntaxError>) {
     let mut errors = Vec::new();
-    let sexps = sexp::parse_sexps(&source.text, &mut errors);
+    let sexps = sexp::parse_sexps(&source.text, arena, &mut errors);
     (sexps, errors)
 }
 

@@ -1,49 +1,76 @@
 //! The reader of `.htn` text and the s-expression tree it produces, with spans.
+//!
+//! A tree lives in an [`Arena`] and borrows from it and from the text: its lists are slices
+//! allocated in one bump arena, and names are the text's own bytes unless lower-casing changed
+//! them. Reading allocates a few chunks instead of one vector per list, and dropping a tree
+//! frees those chunks instead of walking it (a fifth of checking Monroe went to the lists'
+//! allocations and frees).
 
-use smol_str::SmolStr;
+use std::borrow::Cow;
+
+use bumpalo::Bump;
 
 use super::error::SyntaxError;
 use super::scan::{MAX_NESTING, Scan, comment_end, is_delimiter, number_shape, scan};
 use crate::source::{Span, canonical_cow, string_close};
 
+/// Where the trees of one reading live; dropping it frees them all at once.
+#[derive(Debug, Default)]
+pub struct Arena(Bump);
+
+impl Arena {
+    /// A name as read: the text's own bytes when already canonical, else a copy in the arena.
+    pub(super) fn name<'a>(&'a self, name: Cow<'a, str>) -> &'a str {
+        match name {
+            Cow::Borrowed(text) => text,
+            Cow::Owned(changed) => self.0.alloc_str(&changed),
+        }
+    }
+
+    /// A list's items, moved into the arena.
+    pub(super) fn list<'a>(&'a self, items: impl ExactSizeIterator<Item = Sexp<'a>>) -> &'a [Sexp<'a>] {
+        self.0.alloc_slice_fill_iter(items)
+    }
+}
+
 /// One s-expression with its span.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Sexp {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sexp<'a> {
     /// What it is.
-    pub kind: SexpKind,
+    pub kind: SexpKind<'a>,
     /// Where it is.
     pub span: Span,
 }
 
 /// The kinds of s-expression.
-#[derive(Clone, Debug, PartialEq)]
-pub enum SexpKind {
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SexpKind<'a> {
     /// `( … )`.
-    List(Vec<Sexp>),
+    List(&'a [Sexp<'a>]),
     /// A bare symbol, already in canonical (lower-case) form.
-    Symbol(SmolStr),
+    Symbol(&'a str),
     /// `?name`, canonical form without the `?`.
-    Variable(SmolStr),
+    Variable(&'a str),
     /// An integer literal.
     Int(i64),
     /// A floating-point literal.
     Float(f64),
     /// `"text"`, a symbol whose name may hold spaces; canonical (lower-case) form.
-    String(SmolStr),
+    String(&'a str),
 }
 
-impl Sexp {
+impl<'a> Sexp<'a> {
     /// The symbol's name, if this is a symbol or a string.
-    pub fn as_symbol(&self) -> Option<&str> {
-        match &self.kind {
+    pub fn as_symbol(&self) -> Option<&'a str> {
+        match self.kind {
             SexpKind::Symbol(s) | SexpKind::String(s) => Some(s),
             _ => None,
         }
     }
 
     /// The items, if this is a list.
-    pub fn as_list(&self) -> Option<&[Sexp]> {
-        match &self.kind {
+    pub fn as_list(&self) -> Option<&'a [Sexp<'a>]> {
+        match self.kind {
             SexpKind::List(items) => Some(items),
             _ => None,
         }
@@ -52,7 +79,7 @@ impl Sexp {
     /// A short description for "expected …, found …" messages.
     pub fn describe(&self) -> &'static str {
         match &self.kind {
-            SexpKind::List(items) if items.is_empty() => "an empty list",
+            SexpKind::List([]) => "an empty list",
             SexpKind::List(_) => "a list",
             SexpKind::Symbol(_) => "a symbol",
             SexpKind::Variable(_) => "a variable",
@@ -63,8 +90,8 @@ impl Sexp {
 }
 
 /// Parses a whole text into its top-level s-expressions, collecting every syntax error.
-pub fn parse_sexps(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
-    scanned(text, errors).map_or_else(Vec::new, |text| read(text, errors))
+pub fn parse_sexps<'a>(text: &'a str, arena: &'a Arena, errors: &mut Vec<SyntaxError>) -> Vec<Sexp<'a>> {
+    scanned(text, errors).map_or_else(Vec::new, |text| read(text, arena, errors))
 }
 
 /// The part of the text to read after the pre-scan: all of it, the part before an unclosed
@@ -86,11 +113,11 @@ pub(super) fn scanned<'t>(text: &'t str, errors: &mut Vec<SyntaxError>) -> Optio
 /// Reads the text as `grammar/htn.pest` does, in one pass with a stack of open lists instead of
 /// pest's recursive rules: compiling Monroe spent 45% of its instructions in pest's
 /// bookkeeping. `syntax::grammar`'s tests hold the two to the same trees and errors.
-fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
+fn read<'a>(text: &'a str, arena: &'a Arena, errors: &mut Vec<SyntaxError>) -> Vec<Sexp<'a>> {
     let bytes = text.as_bytes();
-    // The items of every open list, outermost first, on one stack: a list's items move into a
-    // vector of their exact length when it closes, instead of each list growing its own.
-    let mut items: Vec<Sexp> = Vec::new();
+    // The items of every open list, outermost first, on one stack: a list's items move into the
+    // arena, as a slice of their exact length, when it closes.
+    let mut items: Vec<Sexp<'a>> = Vec::new();
     // Each open list: where its `(` is and where its items start on the stack.
     let mut open: Vec<(usize, usize)> = Vec::new();
     let mut top = Vec::new();
@@ -127,7 +154,7 @@ fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
                     errors.push(SyntaxError::StrayClose { span: Span::new(start, i) });
                     continue;
                 };
-                Sexp { kind: SexpKind::List(items.split_off(first)), span: Span::new(at, i) }
+                Sexp { kind: SexpKind::List(arena.list(items.drain(first..))), span: Span::new(at, i) }
             }
             b'"' => {
                 let Some(end) = string_close(bytes, i) else {
@@ -136,10 +163,12 @@ fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
                     continue;
                 };
                 i = end;
-                Sexp {
-                    kind: SexpKind::String(SmolStr::new(canonical_cow(&unescape(&text[start + 1..end - 1])))),
-                    span: Span::new(start, end),
-                }
+                let raw = &text[start + 1..end - 1];
+                let name = match raw.contains('\\') {
+                    true => Cow::Owned(canonical_cow(&unescape(raw)).into_owned()),
+                    false => canonical_cow(raw),
+                };
+                Sexp { kind: SexpKind::String(arena.name(name)), span: Span::new(start, end) }
             }
             // The byte order mark is whitespace between tokens, though not a delimiter.
             0xEF if text[i..].starts_with('\u{feff}') => {
@@ -149,7 +178,7 @@ fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
             _ => {
                 i = bytes[i..].iter().position(|&b| is_delimiter(b)).map_or(bytes.len(), |n| i + n);
                 let span = Span::new(start, i);
-                let Some(kind) = atom(&text[start..i], span, errors) else { continue };
+                let Some(kind) = atom(&text[start..i], arena, span, errors) else { continue };
                 Sexp { kind, span }
             }
         };
@@ -158,7 +187,7 @@ fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
     // A list still open at the end runs to it, innermost first, as the grammar's `close = &EOI`.
     while let Some((at, first)) = open.pop() {
         errors.push(SyntaxError::UnclosedList { span: Span::new(at, at + 1) });
-        let sexp = Sexp { kind: SexpKind::List(items.split_off(first)), span: Span::new(at, bytes.len()) };
+        let sexp = Sexp { kind: SexpKind::List(arena.list(items.drain(first..))), span: Span::new(at, bytes.len()) };
         if open.is_empty() { top.push(sexp) } else { items.push(sexp) }
     }
     top
@@ -166,16 +195,21 @@ fn read(text: &str, errors: &mut Vec<SyntaxError>) -> Vec<Sexp> {
 
 /// What an atom of the grammar is: a number if all of it is one, a variable if it starts with
 /// `?`, else a symbol.
-pub(super) fn atom(text: &str, span: Span, errors: &mut Vec<SyntaxError>) -> Option<SexpKind> {
+pub(super) fn atom<'a>(
+    text: &'a str,
+    arena: &'a Arena,
+    span: Span,
+    errors: &mut Vec<SyntaxError>,
+) -> Option<SexpKind<'a>> {
     if let Some(name) = text.strip_prefix('?') {
         if name.is_empty() {
             errors.push(SyntaxError::EmptyVariable { span });
             return None;
         }
-        return Some(SexpKind::Variable(SmolStr::new(canonical_cow(name))));
+        return Some(SexpKind::Variable(arena.name(canonical_cow(name))));
     }
     let Some(looks_float) = number_shape(text) else {
-        return Some(SexpKind::Symbol(SmolStr::new(canonical_cow(text))));
+        return Some(SexpKind::Symbol(arena.name(canonical_cow(text))));
     };
     match (looks_float, text.parse::<i64>()) {
         (false, Ok(i)) => Some(SexpKind::Int(i)),
@@ -216,16 +250,17 @@ pub(super) fn unescape(raw: &str) -> String {
 mod tests {
     use super::*;
 
-    fn kinds(text: &str) -> (Vec<SexpKind>, usize) {
+    fn kinds<'a>(text: &'a str, arena: &'a Arena) -> (Vec<SexpKind<'a>>, usize) {
         let mut errors = Vec::new();
-        let sexps = parse_sexps(text, &mut errors);
+        let sexps = parse_sexps(text, arena, &mut errors);
         (sexps.into_iter().map(|s| s.kind).collect(), errors.len())
     }
 
     #[test]
     fn atoms_are_numbers_only_when_all_of_them_is_one() {
-        let sym = |s: &str| SexpKind::Symbol(s.into());
-        let (got, errors) = kinds("1 -2 +3 1.5 -2.5e3 1E+2 1.e5 1.5e 1e 1.2.3 12abc + - . e5 Foo");
+        let sym = SexpKind::Symbol;
+        let arena = Arena::default();
+        let (got, errors) = kinds("1 -2 +3 1.5 -2.5e3 1E+2 1.e5 1.5e 1e 1.2.3 12abc + - . e5 Foo", &arena);
         assert_eq!(errors, 0);
         assert_eq!(
             got,
@@ -252,21 +287,23 @@ mod tests {
 
     #[test]
     fn variables_start_with_a_question_mark_and_need_a_name() {
-        let (got, errors) = kinds("?x ?Long-Name ?1 ? (a?b)");
+        let arena = Arena::default();
+        let (got, errors) = kinds("?x ?Long-Name ?1 ? (a?b)", &arena);
         assert_eq!(errors, 1, "the nameless `?` is an error");
         assert_eq!(
             got,
             [
-                SexpKind::Variable("x".into()),
-                SexpKind::Variable("long-name".into()),
-                SexpKind::Variable("1".into()),
-                SexpKind::List(vec![Sexp { kind: SexpKind::Symbol("a?b".into()), span: Span::new(20, 23) }]),
+                SexpKind::Variable("x"),
+                SexpKind::Variable("long-name"),
+                SexpKind::Variable("1"),
+                SexpKind::List(&[Sexp { kind: SexpKind::Symbol("a?b"), span: Span::new(20, 23) }]),
             ]
         );
     }
 
     #[test]
     fn numbers_that_do_not_fit_are_refused() {
-        assert_eq!(kinds("99999999999999999999 1e999 7"), (vec![SexpKind::Int(7)], 2));
+        let arena = Arena::default();
+        assert_eq!(kinds("99999999999999999999 1e999 7", &arena), (vec![SexpKind::Int(7)], 2));
     }
 }

@@ -8,7 +8,8 @@ use crate::syntax::{self, SyntaxError, ast};
 
 /// Reads the s-expression form `(observations (init FACT…) (actions TASK…))`.
 pub fn read_sexp(source: &Source, domain: &Domain, background: &[Fact]) -> Result<Observations, Vec<ObservationError>> {
-    let (sexps, syntax_errors) = syntax::parse_sexps(source);
+    let arena = syntax::Arena::default();
+    let (sexps, syntax_errors) = syntax::parse_sexps(source, &arena);
     let mut errors: Vec<SyntaxError> = syntax_errors;
     let form_help = "write `(observations (init FACT …) (actions TASK …))`";
     let mut init = Vec::new();

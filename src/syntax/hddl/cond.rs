@@ -185,9 +185,9 @@ impl Reader<'_> {
 
     /// A variable of `scope` or a constant.
     pub(super) fn term(&mut self, sexp: &Sexp, scope: &Scope) -> Option<Term> {
-        match &sexp.kind {
+        match sexp.kind {
             SexpKind::Variable(v) => {
-                if !scope.contains(v) {
+                if !scope.iter().any(|s| s == v) {
                     self.errors.push(super::super::error::SyntaxError::Undeclared {
                         what: "variable",
                         name: format!("?{v}"),
@@ -196,7 +196,7 @@ impl Reader<'_> {
                     });
                     return None;
                 }
-                Some(Term::Var(Name { text: v.clone(), span: sexp.span }))
+                Some(Term::Var(Name { text: v.into(), span: sexp.span }))
             }
             SexpKind::Symbol(_) => self.spelled(Namespace::Object, sexp, "a constant").map(Term::Symbol),
             SexpKind::Int(_) | SexpKind::Float(_) => {

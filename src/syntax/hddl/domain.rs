@@ -90,12 +90,12 @@ pub(super) fn read(r: &mut Reader<'_>, form: &Sexp, name: &Sexp, body: &[Sexp]) 
 }
 
 /// The items after a keyword form's head, as one list.
-fn list_of(parts: &[Sexp]) -> Sexp {
+fn list_of<'a>(parts: &'a [Sexp<'a>]) -> Sexp<'a> {
     let span = match (parts.get(1), parts.last()) {
         (Some(a), Some(b)) => a.span.to(b.span),
         _ => parts.first().map_or(Span::default(), |p| p.span),
     };
-    Sexp { kind: super::super::sexp::SexpKind::List(parts[1..].to_vec()), span }
+    Sexp { kind: super::super::sexp::SexpKind::List(&parts[1..]), span }
 }
 
 /// A parameter list as variables in scope and head arguments.
@@ -129,7 +129,7 @@ fn predicate(r: &mut Reader<'_>, sexp: &Sexp) -> Option<Atom> {
         return None;
     };
     let name = r.name(first, "a predicate name")?;
-    let rest = Sexp { kind: super::super::sexp::SexpKind::List(items[1..].to_vec()), span: sexp.span };
+    let rest = Sexp { kind: super::super::sexp::SexpKind::List(&items[1..]), span: sexp.span };
     let params = r.typed_list(&rest, true, None)?;
     Some(Atom { name, args: vars(&params), span: sexp.span })
 }

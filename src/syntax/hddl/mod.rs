@@ -87,8 +87,8 @@ impl<'a> Reader<'a> {
 
     /// A symbol as a name.
     fn name(&mut self, sexp: &Sexp, what: &str) -> Option<Name> {
-        match &sexp.kind {
-            SexpKind::Symbol(text) => Some(Name { text: text.clone(), span: sexp.span }),
+        match sexp.kind {
+            SexpKind::Symbol(text) => Some(Name { text: text.into(), span: sexp.span }),
             _ => {
                 self.unexpected(what, sexp, "HDDL names are symbols");
                 None
@@ -215,8 +215,8 @@ impl<'a> Reader<'a> {
                 i += 2;
                 continue;
             }
-            let name = match (&item.kind, vars, ns) {
-                (SexpKind::Variable(v), true, _) => Some(Name { text: v.clone(), span: item.span }),
+            let name = match (item.kind, vars, ns) {
+                (SexpKind::Variable(v), true, _) => Some(Name { text: v.into(), span: item.span }),
                 (SexpKind::Symbol(_), false, Some(ns)) => self.spelled(ns, item, what),
                 (SexpKind::Symbol(_), false, None) => self.name(item, what),
                 _ => {
@@ -259,11 +259,11 @@ impl<'a> Reader<'a> {
 }
 
 /// A form's keyword values.
-struct Keywords<'s>(Vec<(&'static str, &'s Sexp, Span)>);
+struct Keywords<'s>(Vec<(&'static str, &'s Sexp<'s>, Span)>);
 
 impl<'s> Keywords<'s> {
     /// The value of the first of these keywords given.
-    fn get(&self, keys: &[&str]) -> Option<(&'static str, &'s Sexp)> {
+    fn get(&self, keys: &[&str]) -> Option<(&'static str, &'s Sexp<'s>)> {
         self.0.iter().find(|(k, _, _)| keys.contains(k)).map(|&(k, v, _)| (k, v))
     }
 
@@ -274,7 +274,7 @@ impl<'s> Keywords<'s> {
 }
 
 /// The items of an `(and …)` list, or the one item when it is not one (`()` is none).
-fn conjuncts(sexp: &Sexp) -> &[Sexp] {
+fn conjuncts<'a>(sexp: &'a Sexp<'a>) -> &'a [Sexp<'a>] {
     match sexp.as_list() {
         Some([]) => &[],
         Some([head, rest @ ..]) if head.as_symbol() == Some("and") => rest,

@@ -27,7 +27,7 @@ pub(super) fn read(r: &mut Reader<'_>, form: &Sexp, name: &Sexp, body: &[Sexp]) 
             (":requirements", _) => {}
             (":domain", Some(d)) => domain = r.name(d, "the domain's name"),
             (":objects", _) => {
-                let list = Sexp { kind: super::super::sexp::SexpKind::List(parts[1..].to_vec()), span: item.span };
+                let list = Sexp { kind: super::super::sexp::SexpKind::List(&parts[1..]), span: item.span };
                 objects.extend(r.typed_list(&list, false, Some(Namespace::Object)).unwrap_or_default());
             }
             (":init", _) => {
