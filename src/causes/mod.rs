@@ -295,10 +295,12 @@ pub fn compile(domain: &Domain) -> Compiled {
                 for mask in 0u64..(1u64 << nullable_at.len()) {
                     let elide =
                         |i: usize| nullable_at.iter().position(|&p| p == i).is_some_and(|bit| mask & (1 << bit) != 0);
-                    let mut children = Vec::new();
-                    let mut elided = Vec::new();
-                    let mut kept = Vec::new();
-                    let mut elided_subtasks = Vec::new();
+                    // Exact room: the lists become boxed slices without a reallocation.
+                    let eliding = mask.count_ones() as usize;
+                    let mut children = Vec::with_capacity(order.len() - eliding);
+                    let mut elided = Vec::with_capacity(eliding);
+                    let mut kept = Vec::with_capacity(order.len() - eliding);
+                    let mut elided_subtasks = Vec::with_capacity(eliding);
                     for (i, &t) in order.iter().enumerate() {
                         if elide(i) {
                             elided.push((children.len(), tasks[t].clone()));

@@ -135,7 +135,10 @@ pub(super) struct Scope {
 
 impl Scope {
     pub(super) fn new() -> Scope {
-        Scope { vars: Vars::default(), visible: Vec::new(), bound: Vec::new() }
+        // Room for a clause's usual variables, so that each list is allocated once.
+        const ROOM: usize = 8;
+        let vars = Vars { names: Vec::with_capacity(ROOM), spans: Vec::with_capacity(ROOM) };
+        Scope { vars, visible: Vec::with_capacity(ROOM), bound: Vec::with_capacity(ROOM) }
     }
 
     pub(super) fn lookup(&self, name: Symbol) -> Option<VarId> {
