@@ -80,6 +80,18 @@ impl Facts {
         index.zip(args).filter_map(|(i, v)| Some((i.get_mut()?, v)))
     }
 
+    /// Makes room for `n` more facts.
+    pub fn reserve(&mut self, n: usize) {
+        self.slots.reserve(n);
+        let slots = &self.slots;
+        self.lookup.reserve(n, |&s| slots[s as usize].as_deref().map_or(0, hash));
+    }
+
+    /// This fact's shared arguments, if it holds.
+    pub fn shared(&self, args: &[Value]) -> Option<Args> {
+        self.find(args).and_then(|s| self.slots[s as usize].clone())
+    }
+
     /// Whether this fact holds.
     pub fn contains(&self, args: &[Value]) -> bool {
         self.find(args).is_some()

@@ -43,10 +43,26 @@ impl State {
     }
 
     /// A state holding these facts, in order.
-    pub fn from_facts<'f>(domain: &Domain, facts: impl IntoIterator<Item = &'f Fact>) -> State {
+    pub fn from_facts(domain: &Domain, facts: &[Fact]) -> State {
+        State::from_facts_like(domain, facts, None)
+    }
+
+    /// A state holding these facts, in order, sharing the arguments of those that `like` holds
+    /// too (a demonstration's states differ by a few facts from one step to the next).
+    pub fn from_facts_like(domain: &Domain, facts: &[Fact], like: Option<&State>) -> State {
         let mut state = State::new(domain);
-        for fact in facts {
-            state.insert_fact(domain, fact.pred, Args::from(&*fact.args));
+        // Each predicate's table gets its room first: filled one fact at a time, it would be
+        // reallocated and rehashed at every doubling.
+        let preds: Vec<Option<PredId>> = facts.iter().map(|f| domain.predicate(f.pred, f.args.len())).collect();
+        let mut counts = vec![0; domain.predicates.len()];
+        preds.iter().flatten().for_each(|p| counts[p.index()] += 1);
+        state.by_pred.iter_mut().zip(counts).for_each(|(facts, n)| facts.reserve(n));
+        for (fact, pred) in facts.iter().zip(preds) {
+            let shared = |p: PredId| like.and_then(|l| l.by_pred[p.index()].shared(&fact.args));
+            match pred {
+                Some(p) => state.insert(p, shared(p).unwrap_or_else(|| Args::from(&*fact.args))),
+                None => state.other.entry((fact.pred, fact.args.len())).or_default().insert(Args::from(&*fact.args)),
+            };
         }
         state
     }

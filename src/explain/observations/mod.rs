@@ -287,7 +287,11 @@ pub fn replay(domain: &Domain, init: &[Fact], actions: Vec<Action>) -> Result<Ob
 /// result when its operator applies, else the last given state.
 pub fn with_states(domain: &Domain, steps: Vec<Step>) -> Result<Observations, Vec<ObservationError>> {
     let resolved = resolve_all(domain, steps.iter().map(|(_, action)| action).enumerate())?;
-    let mut states: Vec<State> = steps.iter().map(|(facts, _)| State::from_facts(domain, facts)).collect();
+    let mut states: Vec<State> = Vec::with_capacity(steps.len() + 1);
+    for (facts, _) in &steps {
+        let state = State::from_facts_like(domain, facts, states.last());
+        states.push(state);
+    }
     let last = match (resolved.last(), states.last()) {
         (Some((task, op)), Some(state)) => {
             let mut next = state.clone();
