@@ -44,7 +44,8 @@ pub fn string_close(bytes: &[u8], start: usize) -> Option<usize> {
 /// One past the JSON number or literal (`true`, `false`, `null`) starting at `start`: the next
 /// delimiter or whitespace, or the end of the text.
 pub fn json_scalar_end(bytes: &[u8], start: usize) -> usize {
-    bytes[start..].iter().position(|c| b",:[]{}\" \n\r\t".contains(c)).map_or(bytes.len(), |n| start + n)
+    let ends = |c: &u8| matches!(c, b',' | b':' | b'[' | b']' | b'{' | b'}' | b'"' | b' ' | b'\n' | b'\r' | b'\t');
+    bytes[start..].iter().position(ends).map_or(bytes.len(), |n| start + n)
 }
 
 /// The language a file is written in, which decides its reader and a few rules of checking.

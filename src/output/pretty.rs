@@ -94,8 +94,15 @@ fn scalars_only(bytes: &[u8], start: usize) -> bool {
 }
 
 fn newline(depth: usize, out: &mut String) {
+    // Indents are copied from a run of spaces, a line's worth at a time, not two at a time.
+    const SPACES: &str = "                                                                ";
     out.push('\n');
-    out.extend(std::iter::repeat_n("  ", depth));
+    let mut left = 2 * depth;
+    while left > 0 {
+        let n = left.min(SPACES.len());
+        out.push_str(&SPACES[..n]);
+        left -= n;
+    }
 }
 
 #[cfg(test)]
