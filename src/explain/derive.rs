@@ -322,7 +322,12 @@ fn elided_order(
         return Default::default();
     }
     let in_head = |v: &crate::ir::VarId| method.head.iter().any(|h| matches!(h, Term::Var(x) if x == v));
-    let known = |t: &Term| eval.try_value(env, t, base).is_ok_and(|v| v.is_some());
+    // A variable or constant is looked at, not copied; a hook call has to be evaluated.
+    let known = |t: &Term| match t {
+        Term::Const(_) => true,
+        Term::Var(v) => env.value(base + v.0 as usize).is_some(),
+        Term::Call(_) => eval.try_value(env, t, base).is_ok_and(|v| v.is_some()),
+    };
     (0..e.elided.len()).filter(|&i| place.observed(e.elided[i].0)).partition(|&i| {
         let args = &e.elided[i].1.args;
         let fixes = args.iter().any(|t| matches!(t, Term::Var(v) if in_head(v)) && !known(t));

@@ -2,9 +2,11 @@
 //! checks for the children a CAUSES entry leaves out.
 
 use std::cell::RefCell;
+use std::hash::BuildHasher;
 use std::ops::ControlFlow;
 
-use rustc_hash::FxHashMap;
+use hashbrown::HashTable;
+use rustc_hash::FxBuildHasher;
 use smallvec::SmallVec;
 
 use crate::ir::{Domain, TaskId, TaskKind, TaskTemplate, Value};
@@ -21,8 +23,28 @@ pub type Chain = RefCell<Vec<(TaskId, GroundArgs)>>;
 /// A ground task's arguments, inline for the usual few (checks are made per derivation).
 pub type GroundArgs = SmallVec<[Value; 4]>;
 
-/// Whether a ground task is empty in the state before an observation, by that position.
-pub type Memo = RefCell<FxHashMap<(u32, TaskId, GroundArgs), bool>>;
+/// A ground task in the state before an observation, by that position.
+type MemoKey = (u32, TaskId, GroundArgs);
+
+/// Whether a ground task is empty in the state before an observation. Keyed by the hash, so
+/// that a miss, checked and then filled in, hashes its key once.
+#[derive(Default)]
+pub struct Memo(RefCell<HashTable<(MemoKey, bool)>>);
+
+impl Memo {
+    fn get(&self, h: u64, key: &MemoKey) -> Option<bool> {
+        self.0.borrow().find(h, |(k, _)| k == key).map(|&(_, found)| found)
+    }
+
+    fn insert(&self, h: u64, key: MemoKey, found: bool) {
+        let mut table = self.0.borrow_mut();
+        // A derivation checks a few elided children: room for some at once, not one by one.
+        if table.capacity() == 0 {
+            table.reserve(16, |(k, _)| FxBuildHasher.hash_one(k));
+        }
+        table.insert_unique(h, (key, found), |(k, _)| FxBuildHasher.hash_one(k));
+    }
+}
 
 /// Whether a task is not followed down when looking for an empty decomposition: a primitive
 /// (never empty), or nested past [`MAX_EMPTY_DEPTH`].
@@ -80,8 +102,8 @@ fn empty_in(
     let args: Option<GroundArgs> = task.args.iter().map(|a| eval.try_value(env, a, caller).ok().flatten()).collect();
     let Some(args) = args else { return ways_empty(s, env, task, caller, depth, k) };
     let memo_key = (s.at, task.task, args);
-    let known = s.memo.borrow().get(&memo_key).copied();
-    if let Some(found) = known {
+    let h = FxBuildHasher.hash_one(&memo_key);
+    if let Some(found) = s.memo.get(h, &memo_key) {
         return if found { k(env) } else { ControlFlow::Continue(()) };
     }
     let key = (task.task, memo_key.2.clone());
@@ -101,7 +123,7 @@ fn empty_in(
     // A task cut off as a cycle on this chain may be empty by another: only answers reached
     // without the chain's help are kept.
     if found || s.chain.borrow().is_empty() {
-        s.memo.borrow_mut().insert(memo_key, found);
+        s.memo.insert(h, memo_key, found);
     }
     if found { k(env) } else { ControlFlow::Continue(()) }
 }
