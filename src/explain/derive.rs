@@ -150,7 +150,7 @@ fn parents_in(
     let eval = Evaluator::new(cx.domain, &cx.obs.states[at]);
     let eval = if place.pending_after.is_some() { eval.open_head(base, &method.head) } else { eval };
     let mark = env.mark();
-    let mut found = |env: &mut Env| found(&eval, env, m, place, out);
+    let mut found = |env: &mut Env| add_parent(&eval, env, m, place, out);
     let mut checked = |env: &mut Env| {
         for (t, v) in m.deferred {
             match eval.value(env, t, base) {
@@ -175,7 +175,7 @@ fn parents_in(
 }
 
 /// Adds the parent the bindings in place give, unless an earlier branch holds for it.
-fn found(eval: &Evaluator<'_>, env: &mut Env, m: &Matched<'_>, place: &Place<'_>, out: &mut Vec<Parent>) -> Flow {
+fn add_parent(eval: &Evaluator<'_>, env: &mut Env, m: &Matched<'_>, place: &Place<'_>, out: &mut Vec<Parent>) -> Flow {
     let (e, base) = (m.e, m.base);
     let method = &eval.domain.methods[e.method.index()];
     let mut args = IntentionArgs::with_capacity(method.head.len());

@@ -321,6 +321,9 @@ impl Builder<'_, '_> {
             let first = self.table.nodes.len() as NodeId;
             self.table.by_start[j] = first..first;
             for k in j + 1..=n {
+                // Checked per span and per derivation too: a domain whose causes are all
+                // single children walks nothing, and a hook in a precondition may be slow.
+                self.tick()?;
                 (self.j, self.k) = (j, k);
                 self.current.clear();
                 let created = self.table.nodes.len() as NodeId;
@@ -387,10 +390,7 @@ impl Builder<'_, '_> {
         if self.chosen.len() == cx.causes.max_len || !cx.causes.extends(prefix) {
             return Ok(());
         }
-        self.ticks += 1;
-        if self.ticks.is_multiple_of(1024) && self.budget.deadline.passed() {
-            return Err(Interrupted::TimedOut);
-        }
+        self.tick()?;
         let run = self.table.starting_at(p);
         let complete = self.complete_to.get(p).map_or(run.end, |&to| run.end.min(to));
         for child in run.start..complete {
@@ -404,8 +404,18 @@ impl Builder<'_, '_> {
         Ok(())
     }
 
+    /// Counts a step of work, and checks the deadline every 1024.
+    fn tick(&mut self) -> Result<(), Interrupted> {
+        self.ticks += 1;
+        if self.ticks.is_multiple_of(1024) && self.budget.deadline.passed() {
+            return Err(Interrupted::TimedOut);
+        }
+        Ok(())
+    }
+
     /// Adds the parents a CAUSES entry yields for these children over the current span.
     fn derive(&mut self, entry: u32, children: &[NodeId]) -> Result<(), Interrupted> {
+        self.tick()?;
         let (cx, j, k) = (self.cx, self.j, self.k);
         self.found.clear();
         let place = Place { j, k, reductions: &[j], pending_after: None };
