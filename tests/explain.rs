@@ -140,30 +140,43 @@ fn a_timeout_is_honoured_and_reported() {
 
 /// A domain whose causes all have one child walks no child sequence through the trie: the
 /// deadline must still be checked as spans are completed and preconditions evaluated (a slow
-/// hook could otherwise hold off a time-out or Ctrl-C for the whole explanation).
+/// hook could otherwise hold off a time-out or Ctrl-C for the whole explanation). Each of
+/// phase 1's builders is held to it: by spans, with unfinished nodes (`--prefix`), and over
+/// interleavings (a partially ordered domain).
 #[test]
 fn a_timeout_stops_single_child_causes_before_every_precondition_is_evaluated() {
     use std::sync::Arc;
     use std::sync::atomic::{AtomicUsize, Ordering};
-    let calls = Arc::new(AtomicUsize::new(0));
-    let mut hooks = htnc::Hooks::builtin();
-    let counted = Arc::clone(&calls);
-    hooks
-        .test("probe", htnc::hooks::Arity::exactly(1), "counts its calls", move |_| {
-            counted.fetch_add(1, Ordering::Relaxed);
-            Ok(true)
-        })
-        .expect("a new hook name");
-    let text = "(defdomain unary ((:operator (!a ?x) () () ()) (:method (p ?x) ((probe ?x)) ((!a ?x)))))";
-    let loaded = htnc::load(vec![htnc::Source::new("unary.htn", text)], &hooks);
-    let d = loaded.domains.into_iter().next().expect("the domain compiles");
-    let actions: Vec<String> = (0..5000).map(|i| format!("[\"!a\", {i}]")).collect();
-    let obs = common::observations(&d, &format!("{{\"actions\": [{}]}}", actions.join(",")));
-    let options = htnc::explain::Options { timeout: Some(std::time::Duration::from_nanos(1)), ..Default::default() };
-    let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
-    assert_eq!(e.status, Status::TimedOut);
-    let evaluated = calls.load(Ordering::Relaxed);
-    assert!(evaluated < 2500, "the precondition was evaluated {evaluated} times of 5000 after the deadline");
+    let unary = "(:operator (!a ?x) () () ()) (:method (p ?x) ((probe ?x)) ((!a ?x)))";
+    let unordered = "(:operator (!b) () () ()) (:method (pair) () (:unordered (!b) (!b)))";
+    let cases = [("by spans", unary.to_string(), false), ("unfinished", unary.to_string(), true)];
+    let interleaved = ("interleaved", format!("{unary} {unordered}"), false);
+    for (case, items, prefix) in cases.into_iter().chain([interleaved]) {
+        let calls = Arc::new(AtomicUsize::new(0));
+        let mut hooks = htnc::Hooks::builtin();
+        let counted = Arc::clone(&calls);
+        hooks
+            .test("probe", htnc::hooks::Arity::exactly(1), "counts its calls", move |_| {
+                counted.fetch_add(1, Ordering::Relaxed);
+                Ok(true)
+            })
+            .expect("a new hook name");
+        let text = format!("(defdomain unary ({items}))");
+        let loaded = htnc::load(vec![htnc::Source::new("unary.htn", text)], &hooks);
+        let d = loaded.domains.into_iter().next().expect("the domain compiles");
+        assert_eq!(d.causes.interleaving(&d.domain).is_some(), case == "interleaved", "{case}");
+        let actions: Vec<String> = (0..5000).map(|i| format!("[\"!a\", {i}]")).collect();
+        let obs = common::observations(&d, &format!("{{\"actions\": [{}]}}", actions.join(",")));
+        let timeout = Some(std::time::Duration::from_nanos(1));
+        let options = htnc::explain::Options { timeout, prefix, ..Default::default() };
+        let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
+        assert_eq!(e.status, Status::TimedOut, "{case}");
+        let evaluated = calls.load(Ordering::Relaxed);
+        assert!(
+            evaluated < 2500,
+            "{case}: the precondition was evaluated {evaluated} times of 5000 after the deadline"
+        );
+    }
 }
 
 #[test]
