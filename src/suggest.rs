@@ -12,14 +12,14 @@ pub fn closest<S: AsRef<str>>(name: &str, candidates: impl IntoIterator<Item = S
 
 /// Candidate names read once, for looking up many names among the same ones (each predicate
 /// nothing produces against every one that is produced).
-pub struct Candidates<S>(Vec<(S, usize, Letters)>);
+pub struct Candidates<S>(Vec<(S, Letters)>);
 
 impl<S: AsRef<str>> Candidates<S> {
-    /// The names, each with its length and letters.
+    /// The names, each with its letters.
     pub fn new(names: impl IntoIterator<Item = S>) -> Self {
         let with_letters = |s: S| {
             let letters = Letters::of(s.as_ref());
-            (s, letters.0.len(), letters)
+            (s, letters)
         };
         Candidates(names.into_iter().map(with_letters).collect())
     }
@@ -38,11 +38,11 @@ impl<S: AsRef<str>> Candidates<S> {
             _ => 3,
         };
         let mut best: Option<(usize, usize)> = None;
-        for (i, (candidate, chars, theirs)) in self.0.iter().enumerate() {
+        for (i, (candidate, theirs)) in self.0.iter().enumerate() {
             // Each edit changes the length by at most one, and the letters by at most one each
             // way: a candidate further off than `allowed` in either cannot be close, and costs
             // no distance computation (which allocates).
-            if chars.abs_diff(len) > allowed || letters.apart(theirs) > allowed {
+            if theirs.0.len().abs_diff(len) > allowed || letters.apart(theirs) > allowed {
                 continue;
             }
             let d = strsim::osa_distance(name, candidate.as_ref());

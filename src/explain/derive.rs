@@ -65,7 +65,7 @@ pub(super) fn parents(
         let (early, late) = elided_order(&eval, env, method, e, base, &place);
         // Only an unfinished parent merges its satisfiers, on the arguments the children leave open.
         let fixed: Vec<bool> = match place.pending_after {
-            Some(_) => method.head.iter().map(|h| eval.try_value(env, h, base).is_ok_and(|v| v.is_some())).collect(),
+            Some(_) => method.head.iter().map(|h| known(&eval, env, h, base)).collect(),
             None => Vec::new(),
         };
         let matched = Matched { e, deferred: &deferred, early: &early, late: &late, base, fixed: &fixed };
@@ -322,17 +322,22 @@ fn elided_order(
         return Default::default();
     }
     let in_head = |v: &crate::ir::VarId| method.head.iter().any(|h| matches!(h, Term::Var(x) if x == v));
-    // A variable or constant is looked at, not copied; a hook call has to be evaluated.
-    let known = |t: &Term| match t {
-        Term::Const(_) => true,
-        Term::Var(v) => env.value(base + v.0 as usize).is_some(),
-        Term::Call(_) => eval.try_value(env, t, base).is_ok_and(|v| v.is_some()),
-    };
+    let known = |t: &Term| known(eval, env, t, base);
     (0..e.elided.len()).filter(|&i| place.observed(e.elided[i].0)).partition(|&i| {
         let args = &e.elided[i].1.args;
         let fixes = args.iter().any(|t| matches!(t, Term::Var(v) if in_head(v)) && !known(t));
         fixes && args.iter().all(|t| known(t) || matches!(t, Term::Var(v) if in_head(v)))
     })
+}
+
+/// Whether a term of the frame at `base` has a value: a variable or constant is looked at, not
+/// copied; a hook call has to be evaluated.
+fn known(eval: &Evaluator<'_>, env: &Env, t: &Term, base: usize) -> bool {
+    match t {
+        Term::Const(_) => true,
+        Term::Var(v) => env.value(base + v.0 as usize).is_some(),
+        Term::Call(_) => eval.try_value(env, t, base).is_ok_and(|v| v.is_some()),
+    }
 }
 
 /// Checks, one after another, that the elided children `which` can decompose to nothing in a

@@ -31,6 +31,10 @@ type MemoKey = (u32, TaskId, GroundArgs);
 #[derive(Default)]
 pub struct Memo(RefCell<HashTable<(MemoKey, bool)>>);
 
+fn memo_hash(key: &MemoKey) -> u64 {
+    FxBuildHasher.hash_one(key)
+}
+
 impl Memo {
     fn get(&self, h: u64, key: &MemoKey) -> Option<bool> {
         self.0.borrow().find(h, |(k, _)| k == key).map(|&(_, found)| found)
@@ -40,9 +44,9 @@ impl Memo {
         let mut table = self.0.borrow_mut();
         // A derivation checks a few elided children: room for some at once, not one by one.
         if table.capacity() == 0 {
-            table.reserve(16, |(k, _)| FxBuildHasher.hash_one(k));
+            table.reserve(16, |(k, _)| memo_hash(k));
         }
-        table.insert_unique(h, (key, found), |(k, _)| FxBuildHasher.hash_one(k));
+        table.insert_unique(h, (key, found), |(k, _)| memo_hash(k));
     }
 }
 
@@ -102,7 +106,7 @@ fn empty_in(
     let args: Option<GroundArgs> = task.args.iter().map(|a| eval.try_value(env, a, caller).ok().flatten()).collect();
     let Some(args) = args else { return ways_empty(s, env, task, caller, depth, k) };
     let memo_key = (s.at, task.task, args);
-    let h = FxBuildHasher.hash_one(&memo_key);
+    let h = memo_hash(&memo_key);
     if let Some(found) = s.memo.get(h, &memo_key) {
         return if found { k(env) } else { ControlFlow::Continue(()) };
     }

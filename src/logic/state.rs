@@ -76,14 +76,6 @@ impl State {
         }
     }
 
-    /// Adds a fact by name; true if it was not there.
-    pub fn insert_fact(&mut self, domain: &Domain, pred: Symbol, args: Args) -> bool {
-        match domain.predicate(pred, args.len()) {
-            Some(p) => self.insert(p, args),
-            None => self.other.entry((pred, args.len())).or_default().insert(args),
-        }
-    }
-
     /// The facts of a predicate, in order.
     pub fn facts_of(&self, pred: PredId) -> &Facts {
         &self.by_pred[pred.index()]

@@ -12,7 +12,7 @@ use bumpalo::Bump;
 
 use super::error::SyntaxError;
 use super::scan::{MAX_NESTING, Scan, comment_end, is_delimiter, number_shape, scan};
-use crate::source::{Span, canonical_cow, string_close};
+use crate::source::{Span, canonical, canonical_cow, string_close};
 
 /// Where the trees of one reading live; dropping it frees them all at once.
 #[derive(Debug, Default)]
@@ -165,7 +165,7 @@ fn read<'a>(text: &'a str, arena: &'a Arena, errors: &mut Vec<SyntaxError>) -> V
                 i = end;
                 let raw = &text[start + 1..end - 1];
                 let name = match raw.contains('\\') {
-                    true => Cow::Owned(canonical_cow(&unescape(raw)).into_owned()),
+                    true => Cow::Owned(canonical(&unescape(raw))),
                     false => canonical_cow(raw),
                 };
                 Sexp { kind: SexpKind::String(arena.name(name)), span: Span::new(start, end) }
