@@ -118,7 +118,7 @@ impl Builder<'_, '_> {
             while i < self.current.len() {
                 let x = self.current[i];
                 i += 1;
-                self.tick()?;
+                self.budget.tick(&mut self.ticks, 1024)?;
                 let Some(prefix) = self.po.first(self.table.node(x).intention.task) else { continue };
                 self.choose(x);
                 let r = self.extend(prefix, j as u32);
@@ -144,14 +144,6 @@ impl Builder<'_, '_> {
         self.chosen.pop();
         self.open_chosen -= usize::from(self.table.node(node).unfinished);
         self.mark(node, false);
-    }
-
-    fn tick(&mut self) -> Result<(), Interrupted> {
-        self.ticks += 1;
-        if self.ticks.is_multiple_of(1024) && self.budget.deadline.passed() {
-            return Err(Interrupted::TimedOut);
-        }
-        Ok(())
     }
 
     fn mark(&mut self, node: NodeId, on: bool) {
@@ -187,7 +179,7 @@ impl Builder<'_, '_> {
         if self.chosen.len() == cx.causes.max_len {
             return Ok(());
         }
-        self.tick()?;
+        self.budget.tick(&mut self.ticks, 1024)?;
         for step in po.steps(prefix) {
             let actions = &cx.obs.actions;
             if !self.skipped.iter().all(|&q| po.may_fill_below(step.next, actions[q as usize].task)) {

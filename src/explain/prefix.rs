@@ -62,10 +62,7 @@ impl Builder<'_, '_> {
     /// followed by an unfinished node from `p`.
     fn walk(&mut self, p: usize, prefix: Prefix) -> Result<(), Interrupted> {
         let (cx, n) = (self.cx, self.cx.obs.len());
-        self.ticks += 1;
-        if self.ticks.is_multiple_of(256) && self.budget.deadline.passed() {
-            return Err(Interrupted::TimedOut);
-        }
+        self.budget.tick(&mut self.ticks, 256)?;
         if !self.chosen.is_empty() {
             if p == n {
                 return self.derive_all(prefix, false);

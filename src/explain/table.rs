@@ -224,6 +224,18 @@ pub struct Budget {
     pub max_nodes: usize,
 }
 
+impl Budget {
+    /// Counts a step of work in `ticks`, and looks at the deadline every `every` steps
+    /// (reading it may read the clock).
+    pub(super) fn tick(&self, ticks: &mut u32, every: u32) -> Result<(), Interrupted> {
+        *ticks += 1;
+        if ticks.is_multiple_of(every) && self.deadline.passed() {
+            return Err(Interrupted::TimedOut);
+        }
+        Ok(())
+    }
+}
+
 /// How phase 1 ended early.
 #[derive(Debug)]
 pub enum Interrupted {
@@ -323,7 +335,7 @@ impl Builder<'_, '_> {
             for k in j + 1..=n {
                 // Checked per span and per derivation too: a domain whose causes are all
                 // single children walks nothing, and a hook in a precondition may be slow.
-                self.tick()?;
+                self.budget.tick(&mut self.ticks, 1024)?;
                 (self.j, self.k) = (j, k);
                 self.current.clear();
                 let created = self.table.nodes.len() as NodeId;
@@ -390,7 +402,7 @@ impl Builder<'_, '_> {
         if self.chosen.len() == cx.causes.max_len || !cx.causes.extends(prefix) {
             return Ok(());
         }
-        self.tick()?;
+        self.budget.tick(&mut self.ticks, 1024)?;
         let run = self.table.starting_at(p);
         let complete = self.complete_to.get(p).map_or(run.end, |&to| run.end.min(to));
         for child in run.start..complete {
@@ -404,18 +416,9 @@ impl Builder<'_, '_> {
         Ok(())
     }
 
-    /// Counts a step of work, and checks the deadline every 1024.
-    fn tick(&mut self) -> Result<(), Interrupted> {
-        self.ticks += 1;
-        if self.ticks.is_multiple_of(1024) && self.budget.deadline.passed() {
-            return Err(Interrupted::TimedOut);
-        }
-        Ok(())
-    }
-
     /// Adds the parents a CAUSES entry yields for these children over the current span.
     fn derive(&mut self, entry: u32, children: &[NodeId]) -> Result<(), Interrupted> {
-        self.tick()?;
+        self.budget.tick(&mut self.ticks, 1024)?;
         let (cx, j, k) = (self.cx, self.j, self.k);
         self.found.clear();
         let place = Place { j, k, reductions: &[j], pending_after: None };
