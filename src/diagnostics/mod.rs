@@ -57,10 +57,14 @@ impl Style {
 pub fn render(diagnostic: &dyn Diagnostic, source: &Source, style: Style) -> String {
     let theme = if style.fancy { GraphicalTheme::unicode() } else { GraphicalTheme::none() };
     // Names of SHOP domains are hyphenated (`tree-blocking-road`): a line breaks between
-    // words, never inside a name at one of its hyphens.
+    // words, never inside a name at one of its hyphens. Words are what spaces separate:
+    // finding Unicode line-break opportunities cost more than checking the whole domain's
+    // effects (0.1 M instructions for one paragraph of Monroe's advice), and a name or path
+    // is better kept whole at a `/` or a `(` too.
     let handler = GraphicalReportHandler::new_themed(theme)
         .with_width(style.width)
         .with_links(false)
+        .with_word_separator(textwrap::WordSeparator::AsciiSpace)
         .with_word_splitter(textwrap::WordSplitter::NoHyphenation);
     let labels = primary_first(diagnostic);
     let snippet = snippet::Snippet::new(source, &labels);
