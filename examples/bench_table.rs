@@ -3,8 +3,10 @@
 //!
 //! Save each build's run under a name (`cargo bench -- --save-baseline NAME`; an older commit's
 //! worktree writes into this one's results with `CRITERION_HOME`), then run
-//! `cargo run --release --example bench_table -- [--criterion DIR] [--group G]... [--write FILE] NAME...`.
-//! The README ("Measurements") has the commands that compare two commits.
+//! `cargo run --release --example bench_table -- [--criterion DIR] [--group G]... [--ratio OLD/NEW]...
+//! [--write FILE] NAME...`. Each `--ratio` adds a column of OLD's median over NEW's; without one,
+//! two or more names get the first's over the last's. The README ("Measurements") has the
+//! commands that compare two commits.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -21,6 +23,8 @@ type Medians = BTreeMap<String, BTreeMap<String, f64>>;
 struct Args {
     criterion: PathBuf,
     groups: Vec<String>,
+    /// Baselines whose medians' ratio (the first's over the second's) gets a column.
+    ratios: Vec<(String, String)>,
     write: Option<PathBuf>,
     baselines: Vec<String>,
 }
@@ -38,7 +42,7 @@ fn main() -> std::process::ExitCode {
 fn run() -> Result<(), String> {
     let args = parse_args(std::env::args().skip(1))?;
     let medians = collect(&args.criterion, &args.baselines)?;
-    let table = table(&medians, &args.baselines, &args.groups)?;
+    let table = table(&medians, &args)?;
     match &args.write {
         None => print!("{table}"),
         Some(path) => {
@@ -51,14 +55,24 @@ fn run() -> Result<(), String> {
 }
 
 fn parse_args(mut it: impl Iterator<Item = String>) -> Result<Args, String> {
-    let usage = "usage: bench_table [--criterion DIR] [--group G]... [--write FILE] BASELINE...";
-    let mut args =
-        Args { criterion: "target/criterion".into(), groups: Vec::new(), write: None, baselines: Vec::new() };
+    let usage = "usage: bench_table [--criterion DIR] [--group G]... [--ratio OLD/NEW]... [--write FILE] BASELINE...";
+    let mut args = Args {
+        criterion: "target/criterion".into(),
+        groups: Vec::new(),
+        ratios: Vec::new(),
+        write: None,
+        baselines: Vec::new(),
+    };
     while let Some(arg) = it.next() {
         let mut value = |flag: &str| it.next().ok_or(format!("{flag} needs a value; {usage}"));
         match arg.as_str() {
             "--criterion" => args.criterion = value("--criterion")?.into(),
             "--group" => args.groups.push(value("--group")?),
+            "--ratio" => {
+                let pair = value("--ratio")?;
+                let (old, new) = pair.split_once('/').ok_or(format!("--ratio takes OLD/NEW, not `{pair}`"))?;
+                args.ratios.push((old.to_owned(), new.to_owned()));
+            }
             "--write" => args.write = Some(value("--write")?.into()),
             flag if flag.starts_with('-') => return Err(format!("unknown option `{flag}`; {usage}")),
             _ => args.baselines.push(arg),
@@ -66,6 +80,15 @@ fn parse_args(mut it: impl Iterator<Item = String>) -> Result<Args, String> {
     }
     if args.baselines.is_empty() {
         return Err(format!("name at least one saved baseline (`cargo bench -- --save-baseline NAME`); {usage}"));
+    }
+    let named = |b: &String| args.baselines.contains(b);
+    if let Some((old, new)) = args.ratios.iter().find(|(old, new)| !named(old) || !named(new)) {
+        return Err(format!("--ratio {old}/{new}: name both as baselines too"));
+    }
+    if let [first, .., last] = args.baselines.as_slice()
+        && args.ratios.is_empty()
+    {
+        args.ratios.push((first.clone(), last.clone()));
     }
     Ok(args)
 }
@@ -111,9 +134,10 @@ fn read_baseline(dir: &Path) -> Result<(String, f64), String> {
     }
 }
 
-/// The Markdown table: one row per benchmark (by `groups`' order, then by id), one column per
-/// baseline, and with two or more baselines the first's median over the last's.
-fn table(medians: &Medians, baselines: &[String], groups: &[String]) -> Result<String, String> {
+/// The Markdown table: one row per benchmark (by the groups' order, then by id), one column per
+/// baseline, then one per ratio.
+fn table(medians: &Medians, args: &Args) -> Result<String, String> {
+    let (baselines, groups) = (&args.baselines, &args.groups);
     let rank = |id: &str| {
         let group = id.split('/').next().unwrap_or(id);
         groups.iter().position(|g| g == group)
@@ -123,19 +147,19 @@ fn table(medians: &Medians, baselines: &[String], groups: &[String]) -> Result<S
         return Err(format!("no benchmark has a saved baseline named {}", baselines.join(" or ")));
     }
     ids.sort_by_key(|id| (rank(id), *id));
-    let (first, last) = (&baselines[0], &baselines[baselines.len() - 1]);
-    let ratio = baselines.len() > 1;
     let mut out = format!("| benchmark | {} |", baselines.join(" | "));
-    out += &if ratio { format!(" {first} / {last} |\n") } else { "\n".into() };
-    out += &format!("|---|{}", "---:|".repeat(baselines.len() + usize::from(ratio)));
+    for (old, new) in &args.ratios {
+        out += &format!(" {old} / {new} |");
+    }
+    out += &format!("\n|---|{}", "---:|".repeat(baselines.len() + args.ratios.len()));
     for id in ids {
         let row = &medians[id];
         out += &format!("\n| `{id}` |");
         for b in baselines {
             out += &format!(" {} |", row.get(b).map_or("—".into(), |&ns| duration(ns)));
         }
-        if ratio {
-            let r = row.get(first).zip(row.get(last)).map_or("—".into(), |(a, b)| format!("{:.2}×", a / b));
+        for (old, new) in &args.ratios {
+            let r = row.get(old).zip(row.get(new)).map_or("—".into(), |(a, b)| format!("{:.2}×", a / b));
             out += &format!(" {r} |");
         }
     }
@@ -185,21 +209,41 @@ mod tests {
         list.iter().map(|s| s.to_string()).collect()
     }
 
+    fn args(list: &[&str]) -> Args {
+        parse_args(names(list).into_iter()).unwrap()
+    }
+
+    /// A criterion folder with two rounds of two builds; removed when dropped.
+    struct Results(PathBuf);
+
+    impl Results {
+        fn new(name: &str) -> Results {
+            let root = std::env::temp_dir().join(format!("bench-table-{name}-{}", std::process::id()));
+            let _ = std::fs::remove_dir_all(&root);
+            save(&root, "explain_toy", "explain/toy", "old", 3000.0);
+            save(&root, "explain_toy", "explain/toy", "new", 2000.0);
+            save(&root, "explain_toy", "explain/toy", "old2", 2500.0);
+            save(&root, "explain_toy", "explain/toy", "new2", 2500.0);
+            save(&root, "compile_monroe", "compile/monroe", "new", 1.74e6);
+            save(&root, "eval/monroe-500", "eval/monroe-500", "old", 4.9e8);
+            save(&root, "eval/monroe-500", "eval/monroe-500", "new", 1.2e9);
+            save(&root, "ipc_x", "ipc/x", "new", 5.0);
+            save(&root, "compile_toy", "compile/toy", "base", 1.0);
+            Results(root)
+        }
+    }
+
+    impl Drop for Results {
+        fn drop(&mut self) {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+
     #[test]
     fn one_row_per_benchmark_in_group_order_with_the_first_baseline_over_the_last() {
-        let root = std::env::temp_dir().join(format!("bench-table-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&root);
-        save(&root, "explain_toy", "explain/toy", "old", 3000.0);
-        save(&root, "explain_toy", "explain/toy", "new", 2000.0);
-        save(&root, "compile_monroe", "compile/monroe", "new", 1.74e6);
-        save(&root, "eval/monroe-500", "eval/monroe-500", "old", 4.9e8);
-        save(&root, "eval/monroe-500", "eval/monroe-500", "new", 1.2e9);
-        save(&root, "ipc_x", "ipc/x", "new", 5.0);
-        save(&root, "compile_toy", "compile/toy", "base", 1.0);
-        let baselines = names(&["old", "new"]);
-        let medians = collect(&root, &baselines).unwrap();
-        let got = table(&medians, &baselines, &names(&["compile", "explain", "eval"])).unwrap();
-        std::fs::remove_dir_all(&root).unwrap();
+        let results = Results::new("default");
+        let args = args(&["--group", "compile", "--group", "explain", "--group", "eval", "old", "new"]);
+        let got = table(&collect(&results.0, &args.baselines).unwrap(), &args).unwrap();
         assert_eq!(
             got,
             "| benchmark | old | new | old / new |\n|---|---:|---:|---:|\n\
@@ -207,6 +251,22 @@ mod tests {
              | `explain/toy` | 3.00 µs | 2.00 µs | 1.50× |\n\
              | `eval/monroe-500` | 490 ms | 1.20 s | 0.41× |\n"
         );
+    }
+
+    #[test]
+    fn each_ratio_asked_for_gets_a_column() {
+        let results = Results::new("ratios");
+        let args =
+            args(&["--group", "explain", "--ratio", "old/new", "--ratio", "old2/new2", "old", "new", "old2", "new2"]);
+        let got = table(&collect(&results.0, &args.baselines).unwrap(), &args).unwrap();
+        assert_eq!(
+            got,
+            "| benchmark | old | new | old2 | new2 | old / new | old2 / new2 |\n|---|---:|---:|---:|---:|---:|---:|\n\
+             | `explain/toy` | 3.00 µs | 2.00 µs | 2.50 µs | 2.50 µs | 1.50× | 1.00× |\n"
+        );
+        let unnamed = parse_args(names(&["--ratio", "old/other", "old", "new"]).into_iter());
+        assert!(unnamed.unwrap_err().contains("old/other"));
+        assert!(parse_args(names(&["--ratio", "old", "old"]).into_iter()).is_err());
     }
 
     #[test]
@@ -219,8 +279,7 @@ mod tests {
 
     #[test]
     fn no_matching_baseline_is_an_error_that_names_it() {
-        let medians = Medians::new();
-        assert!(table(&medians, &names(&["now"]), &[]).unwrap_err().contains("now"));
+        assert!(table(&Medians::new(), &args(&["now"])).unwrap_err().contains("now"));
         assert!(parse_args(std::iter::empty()).is_err());
         assert!(parse_args(names(&["--nope"]).into_iter()).unwrap_err().contains("--nope"));
     }
