@@ -255,3 +255,26 @@ fn a_relation_without_a_predicate_is_refused_when_read() {
         .expect_err("invalid");
     assert!(errors[0].to_string().contains("predicate name first"), "{}", errors[0]);
 }
+
+#[test]
+fn axioms_recursing_to_the_depth_limit_fit_a_small_stack() {
+    // Each level of axiom recursion nests the continuations of the one above; the evaluator
+    // moves to a new stack segment when little is left, so the limit is reported as a
+    // diagnostic, not as an overflow, even on a thread with far less stack than 512 levels use.
+    let loop_domain = include_str!("cases/obs/loop.htn");
+    let error = std::thread::Builder::new()
+        .stack_size(256 << 10)
+        .spawn(move || {
+            let loaded = htnc::load(vec![Source::new("loop.htn", loop_domain)], &Hooks::builtin());
+            let (d, p) = (&loaded.domains[0].domain, &loaded.problems[0].problem);
+            let state = htnc::logic::State::from_facts(d, &p.facts);
+            htnc::planner::plan(d, state, &p.tasks, &htnc::planner::Options::default())
+                .map(|_| ())
+                .unwrap_err()
+                .to_string()
+        })
+        .expect("spawn")
+        .join()
+        .expect("no stack overflow");
+    assert!(error.contains(&htnc::logic::MAX_AXIOM_DEPTH.to_string()), "{error}");
+}
