@@ -179,6 +179,40 @@ fn a_timeout_stops_single_child_causes_before_every_precondition_is_evaluated() 
     }
 }
 
+/// With `--prefix`, a position's unfinished nodes are found apart from its spans: the deadline
+/// counts their derivations with the spans' steps, not afresh at each position (a domain with
+/// hundreds of unfinished derivations per position, whose spans derive nothing, evaluated the
+/// precondition of every one of them for the first 45 positions after a time-out).
+#[test]
+fn a_timeout_stops_unfinished_derivations_within_a_few_hundred() {
+    use std::sync::Arc;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let calls = Arc::new(AtomicUsize::new(0));
+    let mut hooks = htnc::Hooks::builtin();
+    let counted = Arc::clone(&calls);
+    hooks
+        .test("probe", htnc::hooks::Arity::exactly(0), "counts its calls", move |_| {
+            counted.fetch_add(1, Ordering::Relaxed);
+            Ok(true)
+        })
+        .expect("a new hook name");
+    // 200 ways to go on after an `!a`, each checked by the hook; `!b` (never observed) ends.
+    let going_on = "(:method (r) ((probe)) ((!a) (r)))".repeat(200);
+    let text = format!(
+        "(defdomain on ((:operator (!a) () () ()) (:operator (!b) () () ()) {going_on} (:method (r) () ((!b)))))"
+    );
+    let loaded = htnc::load(vec![htnc::Source::new("on.htn", text)], &hooks);
+    let d = loaded.domains.into_iter().next().expect("the domain compiles");
+    let actions = vec!["[\"!a\"]"; 5000].join(",");
+    let obs = common::observations(&d, &format!("{{\"actions\": [{actions}]}}"));
+    let timeout = Some(std::time::Duration::from_nanos(1));
+    let options = htnc::explain::Options { timeout, prefix: true, ..Default::default() };
+    let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
+    assert_eq!(e.status, Status::TimedOut);
+    let evaluated = calls.load(Ordering::Relaxed);
+    assert!(evaluated <= 1024, "the precondition was evaluated {evaluated} times after the deadline");
+}
+
 #[test]
 fn inapplicable_actions_name_the_step_and_the_failed_precondition() {
     let d = common::domain("domains/blocks.htn");

@@ -17,16 +17,18 @@ use crate::causes::Prefix;
 use crate::logic::Env;
 use crate::tree::Intention;
 
-/// Adds every unfinished node starting at `j`.
+/// Adds every unfinished node starting at `j`, counting its steps in the span builder's `ticks`
+/// (a position's own few would never reach a look at the deadline).
 pub(super) fn unfinished_at(
     cx: &Cx<'_>,
     table: &mut Table,
     env: &mut Env,
     j: usize,
     budget: Budget,
+    ticks: &mut u32,
 ) -> Result<(), Interrupted> {
     let (chosen, found, work) = (Vec::new(), Vec::new(), Vec::new());
-    let mut b = Builder { cx, table, env, j, budget, chosen, found, work, ticks: 0 };
+    let mut b = Builder { cx, table, env, j, budget, chosen, found, work, ticks };
     b.walk(j, cx.causes.root())?;
     let mut i = 0;
     while i < b.work.len() {
@@ -48,7 +50,7 @@ struct Builder<'a, 'c> {
     env: &'a mut Env,
     j: usize,
     budget: Budget,
-    ticks: u32,
+    ticks: &'a mut u32,
     /// Observed children so far, covering `[j, p)`.
     chosen: Vec<NodeId>,
     found: Vec<Parent>,
@@ -62,7 +64,7 @@ impl Builder<'_, '_> {
     /// followed by an unfinished node from `p`.
     fn walk(&mut self, p: usize, prefix: Prefix) -> Result<(), Interrupted> {
         let (cx, n) = (self.cx, self.cx.obs.len());
-        self.budget.tick(&mut self.ticks, 256)?;
+        self.budget.tick(self.ticks, 256)?;
         if !self.chosen.is_empty() {
             if p == n {
                 return self.derive_all(prefix, false);
@@ -113,6 +115,8 @@ impl Builder<'_, '_> {
     }
 
     fn derive(&mut self, entry: u32) -> Result<(), Interrupted> {
+        // A precondition may call a slow hook: counted per derivation, as the spans' are.
+        self.budget.tick(self.ticks, 256)?;
         let (cx, j, n) = (self.cx, self.j, self.cx.obs.len());
         // Without interleaving, a parent is reduced just before its first leaf.
         let place = Place { j, k: n, reductions: &[j], pending_after: Some(self.chosen.len()) };
