@@ -138,6 +138,21 @@ fn a_timeout_is_honoured_and_reported() {
     assert_eq!(e.counts.top_level, None, "no count is claimed after a time-out");
 }
 
+/// Built-in hooks and a test hook `probe` of this arity that is always true and counts its
+/// calls (the count is the second value).
+fn counting_probe(arity: usize) -> (htnc::Hooks, std::sync::Arc<std::sync::atomic::AtomicUsize>) {
+    let calls = std::sync::Arc::new(std::sync::atomic::AtomicUsize::new(0));
+    let mut hooks = htnc::Hooks::builtin();
+    let counted = std::sync::Arc::clone(&calls);
+    hooks
+        .test("probe", htnc::hooks::Arity::exactly(arity), "counts its calls", move |_| {
+            counted.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            Ok(true)
+        })
+        .expect("a new hook name");
+    (hooks, calls)
+}
+
 /// A domain whose causes all have one child walks no child sequence through the trie: the
 /// deadline must still be checked as spans are completed and preconditions evaluated (a slow
 /// hook could otherwise hold off a time-out or Ctrl-C for the whole explanation). Each of
@@ -145,22 +160,12 @@ fn a_timeout_is_honoured_and_reported() {
 /// interleavings (a partially ordered domain).
 #[test]
 fn a_timeout_stops_single_child_causes_before_every_precondition_is_evaluated() {
-    use std::sync::Arc;
-    use std::sync::atomic::{AtomicUsize, Ordering};
     let unary = "(:operator (!a ?x) () () ()) (:method (p ?x) ((probe ?x)) ((!a ?x)))";
     let unordered = "(:operator (!b) () () ()) (:method (pair) () (:unordered (!b) (!b)))";
     let cases = [("by spans", unary.to_string(), false), ("unfinished", unary.to_string(), true)];
     let interleaved = ("interleaved", format!("{unary} {unordered}"), false);
     for (case, items, prefix) in cases.into_iter().chain([interleaved]) {
-        let calls = Arc::new(AtomicUsize::new(0));
-        let mut hooks = htnc::Hooks::builtin();
-        let counted = Arc::clone(&calls);
-        hooks
-            .test("probe", htnc::hooks::Arity::exactly(1), "counts its calls", move |_| {
-                counted.fetch_add(1, Ordering::Relaxed);
-                Ok(true)
-            })
-            .expect("a new hook name");
+        let (hooks, calls) = counting_probe(1);
         let text = format!("(defdomain unary ({items}))");
         let loaded = htnc::load(vec![htnc::Source::new("unary.htn", text)], &hooks);
         let d = loaded.domains.into_iter().next().expect("the domain compiles");
@@ -171,7 +176,7 @@ fn a_timeout_stops_single_child_causes_before_every_precondition_is_evaluated() 
         let options = htnc::explain::Options { timeout, prefix, ..Default::default() };
         let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
         assert_eq!(e.status, Status::TimedOut, "{case}");
-        let evaluated = calls.load(Ordering::Relaxed);
+        let evaluated = calls.load(std::sync::atomic::Ordering::Relaxed);
         assert!(
             evaluated < 2500,
             "{case}: the precondition was evaluated {evaluated} times of 5000 after the deadline"
@@ -185,17 +190,7 @@ fn a_timeout_stops_single_child_causes_before_every_precondition_is_evaluated() 
 /// precondition of every one of them for the first 45 positions after a time-out).
 #[test]
 fn a_timeout_stops_unfinished_derivations_within_a_few_hundred() {
-    use std::sync::Arc;
-    use std::sync::atomic::{AtomicUsize, Ordering};
-    let calls = Arc::new(AtomicUsize::new(0));
-    let mut hooks = htnc::Hooks::builtin();
-    let counted = Arc::clone(&calls);
-    hooks
-        .test("probe", htnc::hooks::Arity::exactly(0), "counts its calls", move |_| {
-            counted.fetch_add(1, Ordering::Relaxed);
-            Ok(true)
-        })
-        .expect("a new hook name");
+    let (hooks, calls) = counting_probe(0);
     // 200 ways to go on after an `!a`, each checked by the hook; `!b` (never observed) ends.
     let going_on = "(:method (r) ((probe)) ((!a) (r)))".repeat(200);
     let text = format!(
@@ -209,7 +204,7 @@ fn a_timeout_stops_unfinished_derivations_within_a_few_hundred() {
     let options = htnc::explain::Options { timeout, prefix: true, ..Default::default() };
     let e = htnc::explain::explain(&d.domain, &d.causes, &obs, &options).expect("explain");
     assert_eq!(e.status, Status::TimedOut);
-    let evaluated = calls.load(Ordering::Relaxed);
+    let evaluated = calls.load(std::sync::atomic::Ordering::Relaxed);
     assert!(evaluated <= 1024, "the precondition was evaluated {evaluated} times after the deadline");
 }
 
