@@ -45,7 +45,9 @@ row() {  # NAME OLD NEW
 gmr=$(mktemp --suffix .json)
 trap 'rm -f "$gmr"' EXIT
 # The benchmark's `toy-gmr-x5`: g m r repeated ten times.
-printf '{"actions": [%s]}\n' "$(for i in $(seq 0 29); do printf '["!%s"]' "$(echo g m r | cut -d' ' -f$((i % 3 + 1)))"; [ "$i" -lt 29 ] && printf ','; done)" >"$gmr"
+actions=()
+for _ in $(seq 10); do actions+=('["!g"]' '["!m"]' '["!r"]'); done
+(IFS=,; printf '{"actions": [%s]}\n' "${actions[*]}") >"$gmr"
 
 inputs=("toy-fig2e domains/toy.htn examples/toy-fig2e.json"
   "toy-gmr domains/toy.htn examples/toy-gmr.json"

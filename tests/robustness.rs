@@ -78,7 +78,12 @@ const COUNTDOWN: &str = include_str!("cases/ok/countdown.htn");
 
 /// Runs `f` on a thread with a 2 MiB stack, as a library caller's thread might have.
 fn on_small_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
-    std::thread::Builder::new().stack_size(2 << 20).spawn(f).expect("spawn").join().expect("no stack overflow")
+    on_stack(2 << 20, f)
+}
+
+/// Runs `f` on a thread with a stack of `bytes`.
+fn on_stack<T: Send + 'static>(bytes: usize, f: impl FnOnce() -> T + Send + 'static) -> T {
+    std::thread::Builder::new().stack_size(bytes).spawn(f).expect("spawn").join().expect("no stack overflow")
 }
 
 #[test]
@@ -261,20 +266,11 @@ fn axioms_recursing_to_the_depth_limit_fit_a_small_stack() {
     // Each level of axiom recursion nests the continuations of the one above; the evaluator
     // moves to a new stack segment when little is left, so the limit is reported as a
     // diagnostic, not as an overflow, even on a thread with far less stack than 512 levels use.
-    let loop_domain = include_str!("cases/obs/loop.htn");
-    let error = std::thread::Builder::new()
-        .stack_size(256 << 10)
-        .spawn(move || {
-            let loaded = htnc::load(vec![Source::new("loop.htn", loop_domain)], &Hooks::builtin());
-            let (d, p) = (&loaded.domains[0].domain, &loaded.problems[0].problem);
-            let state = htnc::logic::State::from_facts(d, &p.facts);
-            htnc::planner::plan(d, state, &p.tasks, &htnc::planner::Options::default())
-                .map(|_| ())
-                .unwrap_err()
-                .to_string()
-        })
-        .expect("spawn")
-        .join()
-        .expect("no stack overflow");
+    let error = on_stack(256 << 10, || {
+        let loaded = common::load(&[common::root().join("tests/cases/obs/loop.htn")]);
+        let (d, p) = (&loaded.domains[0].domain, &loaded.problems[0].problem);
+        let state = htnc::logic::State::from_facts(d, &p.facts);
+        htnc::planner::plan(d, state, &p.tasks, &htnc::planner::Options::default()).map(|_| ()).unwrap_err().to_string()
+    });
     assert!(error.contains(&htnc::logic::MAX_AXIOM_DEPTH.to_string()), "{error}");
 }

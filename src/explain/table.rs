@@ -369,8 +369,7 @@ impl Builder<'_, '_> {
             }
             if self.prefix {
                 self.complete_to[j] = self.table.by_start[j].end;
-                let budget = self.budget;
-                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, budget, &mut self.ticks)?;
+                super::prefix::unfinished_at(cx, &mut self.table, &mut self.env, j, self.budget, &mut self.ticks)?;
             }
         }
         Ok(())
