@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Instruction counts of this checkout against an older build's worktree, which unlike times do
 # not move between runs (callgrind, user space): per explanation for the EXPLAIN benchmark
-# inputs (examples/explain_repeat.rs, copied into the old worktree: one explanation is the count
-# with 21 repetitions less the count with 1, over 20), and per whole process for the commands
-# of README "Fixed costs". Both builds read this checkout's files, so they do the same work.
-# Prints Markdown tables with the old count over the new.
+# inputs and per pass for planning the planner benchmark's 100 Monroe goals (examples/repeat.rs,
+# copied into the old worktree: one explanation is the count with 21 repetitions less the count
+# with 1, over 20; one planning pass the count with 3 less that with 1, over 2), and per whole
+# process for the commands of README "Fixed costs". Both builds read this checkout's files, so
+# they do the same work. Prints Markdown tables with the old count over the new.
 #
 # usage: benches/instructions.sh OLD_WORKTREE [OLD_NAME]
 set -euo pipefail
@@ -20,9 +21,9 @@ new_name=$(git rev-parse --short HEAD)$(git diff --quiet HEAD || echo "+")
 corpora=${HTNC_CORPORA:-$PWD/../shared/corpora}
 baxter=$corpora/baxter
 
-cp examples/explain_repeat.rs "$old/examples/"
+cp examples/repeat.rs "$old/examples/"
 for tree in "$old" .; do
-  (cd "$tree" && cargo build -q --release --bin htnc --example explain_repeat)
+  (cd "$tree" && cargo build -q --release --bin htnc --example repeat)
 done
 
 # Instructions one run of a command executes.
@@ -32,10 +33,18 @@ count() {
 
 # Instructions of one explanation of OBSERVATIONS with DOMAIN by the build in TREE.
 per_explanation() {
-  local repeat=$1/target/release/examples/explain_repeat domain=$2 obs=$3 one many
-  one=$(count "$repeat" "$domain" "$obs" 1)
-  many=$(count "$repeat" "$domain" "$obs" 21)
+  local repeat=$1/target/release/examples/repeat domain=$2 obs=$3 one many
+  one=$(count "$repeat" explain "$domain" "$obs" 1)
+  many=$(count "$repeat" explain "$domain" "$obs" 21)
   echo $(((many - one) / 20))
+}
+
+# Instructions of one pass planning every problem of PROBLEMS with DOMAIN by the build in TREE.
+per_plan_pass() {
+  local repeat=$1/target/release/examples/repeat domain=$2 problems=$3 one many
+  one=$(count "$repeat" plan "$domain" "$problems" 1)
+  many=$(count "$repeat" plan "$domain" "$problems" 3)
+  echo $(((many - one) / 2))
 }
 
 row() {  # NAME OLD NEW
@@ -43,7 +52,8 @@ row() {  # NAME OLD NEW
 }
 
 gmr=$(mktemp --suffix .json)
-trap 'rm -f "$gmr"' EXIT
+goals=$(mktemp --suffix .htn)
+trap 'rm -f "$gmr" "$goals"' EXIT
 # The benchmark's `toy-gmr-x5`: g m r repeated ten times.
 actions=()
 for _ in $(seq 10); do actions+=('["!g"]' '["!m"]' '["!r"]'); done
@@ -68,6 +78,19 @@ for input in "${inputs[@]}"; do
   read -r name domain obs <<<"$input"
   row "\`$name\`" "$(per_explanation "$old" "$domain" "$obs")" "$(per_explanation . "$domain" "$obs")"
 done
+
+if [ -d "$corpora/monroe" ]; then
+  # `plan/monroe-100-goals`: the corpus's first 100 goals, each in its start state and the
+  # common one (the benchmark's input, as problems any build reads).
+  python3 benches/monroe_goals.py "$corpora/monroe" 100 >"$goals"
+  echo
+  echo "| per planning pass | $old_name | $new_name | $old_name / $new_name |"
+  echo "|---|---:|---:|---:|"
+  row '`monroe-100-goals`' "$(per_plan_pass "$old" domains/monroe.htn "$goals")" \
+    "$(per_plan_pass . domains/monroe.htn "$goals")"
+else
+  echo "NOTICE: $corpora/monroe not found (set HTNC_CORPORA); planning the Monroe goals is left out" >&2
+fi
 
 commands=("hooks" "check domains/monroe.htn" "check domains/baxter.htn"
   "plan domains/monroe.htn examples/monroe-problems.htn --name fix-line")
