@@ -18,7 +18,8 @@ pub const MAX_EMPTY_DEPTH: usize = 64;
 /// The ground tasks being checked, outermost first. A task that needs itself to be empty
 /// has no finite empty decomposition that way: an empty tree that repeats a ground task on a
 /// path can be cut short to the inner one (every node of it is evaluated in the same state).
-pub type Chain = RefCell<Vec<(TaskId, GroundArgs)>>;
+/// Inline for the usual one or two: each check of a ground elided child starts one.
+pub type Chain = RefCell<SmallVec<[(TaskId, GroundArgs); 2]>>;
 
 /// A ground task's arguments, inline for the usual few (checks are made per derivation).
 pub type GroundArgs = SmallVec<[Value; 4]>;

@@ -296,8 +296,8 @@ impl Graph {
 
     /// Covers in order, lazily: all top-level ones, or those optimal for an objective.
     pub fn covers<'g>(&'g self, table: &'g Table, objective: Option<Objective>) -> CoverIter<'g> {
-        let stack = if self.has_covers() { vec![(0, 0)] } else { Vec::new() };
-        CoverIter { graph: self, table, objective, stack, path: Vec::new() }
+        let stack = if self.has_covers() { smallvec::smallvec![(0, 0)] } else { SmallVec::new() };
+        CoverIter { graph: self, table, objective, stack, path: SmallVec::new() }
     }
 }
 
@@ -306,8 +306,10 @@ pub struct CoverIter<'g> {
     graph: &'g Graph,
     table: &'g Table,
     objective: Option<Objective>,
-    stack: Vec<(u32, usize)>,
-    path: Vec<NodeId>,
+    /// The states on the current path with the next edge of each to try, and the path's roots:
+    /// inline as long as a cover has few roots.
+    stack: SmallVec<[(u32, usize); 8]>,
+    path: SmallVec<[NodeId; 8]>,
 }
 
 impl Iterator for CoverIter<'_> {
@@ -318,7 +320,7 @@ impl Iterator for CoverIter<'_> {
             let &mut (s, ref mut i) = self.stack.last_mut()?;
             let state = &self.graph.states[s as usize];
             if state.pos == self.graph.n {
-                let cover = self.path.clone();
+                let cover = self.path.to_vec();
                 self.stack.pop();
                 self.path.pop();
                 return Some(cover);
