@@ -11,6 +11,7 @@ use std::sync::OnceLock;
 
 use hashbrown::HashTable;
 use rustc_hash::{FxBuildHasher, FxHashMap};
+use smallvec::SmallVec;
 
 use crate::ir::Value;
 
@@ -18,8 +19,10 @@ use crate::ir::Value;
 /// an effect to undo it copies no arguments.
 pub type Args = std::sync::Arc<[Value]>;
 
-/// For one argument position, the slots that held each value.
-type ByValue = FxHashMap<Value, Vec<u32>>;
+/// For one argument position, the slots that held each value. Most values are at a position in
+/// a few facts: up to four slots fit in the list itself (no bigger than a `Vec`), so building an
+/// index allocates once per position rather than once per value.
+type ByValue = FxHashMap<Value, SmallVec<[u32; 4]>>;
 
 /// The facts of one predicate.
 #[derive(Clone, Debug, Default)]
@@ -182,7 +185,7 @@ impl Facts {
             }
             by_value
         });
-        Some(index.get(value).map_or(&[][..], Vec::as_slice))
+        Some(index.get(value).map_or(&[][..], SmallVec::as_slice))
     }
 
     /// The facts in these slots, in order, skipping emptied ones.
