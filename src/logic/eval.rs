@@ -358,15 +358,12 @@ impl<'a> Evaluator<'a> {
         if facts.is_empty() {
             // Only axioms can prove it (no copies of the arguments for a lookup).
         } else if args.iter().all(|a| matches!(a, Resolved::Val(_))) {
-            // Ground: one hash lookup instead of a scan.
-            let ground: SmallVec<[Value; 6]> = args
-                .iter()
-                .map(|a| match a {
-                    Resolved::Val(v) => v.clone(),
-                    Resolved::Var(_) => unreachable!("checked ground above"),
-                })
-                .collect();
-            if facts.contains(ground.as_slice()) {
+            // Ground: one hash lookup instead of a scan, by the values themselves.
+            let ground = args.iter().map(|a| match a {
+                Resolved::Val(v) => v,
+                Resolved::Var(_) => unreachable!("checked ground above"),
+            });
+            if facts.contains_each(ground) {
                 k(env)?;
             }
         } else {

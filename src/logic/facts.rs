@@ -6,7 +6,7 @@
 //! Undoing an addition frees the last slot. The planner applies and undoes effects in LIFO
 //! order, so slots and index stay as small as the facts on the current path.
 
-use std::hash::BuildHasher;
+use std::hash::{BuildHasher, Hash, Hasher};
 use std::sync::OnceLock;
 
 use hashbrown::HashTable;
@@ -39,7 +39,15 @@ pub struct Facts {
 }
 
 fn hash(args: &[Value]) -> u64 {
-    FxBuildHasher.hash_one(args)
+    hash_each(args.iter())
+}
+
+/// The hash of a fact's arguments, one by one: a lookup by borrowed values hashes them as the
+/// stored fact was hashed, without copying them into a slice first.
+fn hash_each<'v>(args: impl Iterator<Item = &'v Value>) -> u64 {
+    let mut h = FxBuildHasher.build_hasher();
+    args.for_each(|v| v.hash(&mut h));
+    h.finish()
 }
 
 /// Whether a slot of the lookup holds exactly this fact.
@@ -98,6 +106,16 @@ impl Facts {
     /// Whether this fact holds.
     pub fn contains(&self, args: &[Value]) -> bool {
         self.find(args).is_some()
+    }
+
+    /// Whether the fact with these arguments, borrowed one by one, holds.
+    pub fn contains_each<'v, I>(&self, args: I) -> bool
+    where
+        I: Iterator<Item = &'v Value> + Clone,
+    {
+        let slots = &self.slots;
+        let same = |&s: &u32| slots[s as usize].as_deref().is_some_and(|fact| fact.iter().eq(args.clone()));
+        self.lookup.find(hash_each(args.clone()), same).is_some()
     }
 
     /// The facts in state order.
