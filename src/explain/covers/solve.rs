@@ -143,8 +143,9 @@ impl<'a, 'c, N: Number> Solver<'a, 'c, N> {
     /// Explores every state reachable from the start, depth first, without recursion: a cover
     /// of N single-observation roots is a path N states long.
     fn solve(mut self) -> Result<Graph, Stop<N::Overflow>> {
-        // As deep as a cover has roots, so at most one visit per observation and the start.
-        let mut stack = Vec::with_capacity(self.graph.n as usize + 1);
+        // As deep as a cover has roots, so at most one visit per observation and the start;
+        // inline for short covers, whose explanations are short enough to feel an allocation.
+        let mut stack: SmallVec<[Visit; 8]> = SmallVec::with_capacity(self.graph.n as usize + 1);
         if let (id, true) = self.state(0, Window::new())? {
             stack.push(self.visit(id, 0, Suffixes::new()));
         }
