@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Instruction counts of this checkout against an older build's worktree, which unlike times do
 # not move between runs (callgrind, user space): per explanation for the EXPLAIN benchmark
-# inputs and per pass for planning the planner benchmark's 100 Monroe goals (examples/repeat.rs,
-# copied into the old worktree: one explanation is the count with 21 repetitions less the count
-# with 1, over 20; one planning pass the count with 3 less that with 1, over 2), and per whole
-# process for the commands of README "Fixed costs". Both builds read this checkout's files, so
-# they do the same work. Prints Markdown tables with the old count over the new.
+# inputs and per pass for planning the planner benchmark's 100 Monroe goals (examples/repeat.rs
+# and examples/common, copied into the old worktree: one explanation is the count with 21
+# repetitions less the count with 1, over 20; one planning pass the count with 3 less that with
+# 1, over 2), and per whole process for the commands of README "Fixed costs". Both builds read
+# this checkout's files, so they do the same work. Prints Markdown tables with the old count
+# over the new.
 #
 # usage: benches/instructions.sh OLD_WORKTREE [OLD_NAME]
 set -euo pipefail
@@ -21,7 +22,9 @@ new_name=$(git rev-parse --short HEAD)$(git diff --quiet HEAD || echo "+")
 corpora=${HTNC_CORPORA:-$PWD/../shared/corpora}
 baxter=$corpora/baxter
 
+mkdir -p "$old/examples/common"
 cp examples/repeat.rs "$old/examples/"
+cp examples/common/mod.rs "$old/examples/common/"
 for tree in "$old" .; do
   (cd "$tree" && cargo build -q --release --bin htnc --example repeat)
 done
@@ -31,20 +34,14 @@ count() {
   valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 >/dev/null | awk '/Collected/ {print $4}'
 }
 
-# Instructions of one explanation of OBSERVATIONS with DOMAIN by the build in TREE.
-per_explanation() {
-  local repeat=$1/target/release/examples/repeat domain=$2 obs=$3 one many
-  one=$(count "$repeat" explain "$domain" "$obs" 1)
-  many=$(count "$repeat" explain "$domain" "$obs" 21)
-  echo $(((many - one) / 20))
-}
-
-# Instructions of one pass planning every problem of PROBLEMS with DOMAIN by the build in TREE.
-per_plan_pass() {
-  local repeat=$1/target/release/examples/repeat domain=$2 problems=$3 one many
-  one=$(count "$repeat" plan "$domain" "$problems" 1)
-  many=$(count "$repeat" plan "$domain" "$problems" 3)
-  echo $(((many - one) / 2))
+# Instructions of one of N passes of `repeat ARGS… N` by the build in TREE: the count with N
+# passes less the count with 1, over N − 1.
+per_pass() {  # TREE N ARGS...
+  local repeat=$1/target/release/examples/repeat n=$2 one many
+  shift 2
+  one=$(count "$repeat" "$@" 1)
+  many=$(count "$repeat" "$@" "$n")
+  echo $(((many - one) / (n - 1)))
 }
 
 row() {  # NAME OLD NEW
@@ -76,7 +73,7 @@ echo "| per explanation | $old_name | $new_name | $old_name / $new_name |"
 echo "|---|---:|---:|---:|"
 for input in "${inputs[@]}"; do
   read -r name domain obs <<<"$input"
-  row "\`$name\`" "$(per_explanation "$old" "$domain" "$obs")" "$(per_explanation . "$domain" "$obs")"
+  row "\`$name\`" "$(per_pass "$old" 21 explain "$domain" "$obs")" "$(per_pass . 21 explain "$domain" "$obs")"
 done
 
 if [ -d "$corpora/monroe" ]; then
@@ -86,8 +83,8 @@ if [ -d "$corpora/monroe" ]; then
   echo
   echo "| per planning pass | $old_name | $new_name | $old_name / $new_name |"
   echo "|---|---:|---:|---:|"
-  row '`monroe-100-goals`' "$(per_plan_pass "$old" domains/monroe.htn "$goals")" \
-    "$(per_plan_pass . domains/monroe.htn "$goals")"
+  row '`monroe-100-goals`' "$(per_pass "$old" 3 plan domains/monroe.htn "$goals")" \
+    "$(per_pass . 3 plan domains/monroe.htn "$goals")"
 else
   echo "NOTICE: $corpora/monroe not found (set HTNC_CORPORA); planning the Monroe goals is left out" >&2
 fi

@@ -11,6 +11,8 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
+mod common;
+
 /// Where the table goes in `--write`'s file: everything between these lines is replaced.
 const BEGIN: &str = "<!-- bench-table: begin -->";
 const END: &str = "<!-- bench-table: end -->";
@@ -30,13 +32,7 @@ struct Args {
 }
 
 fn main() -> std::process::ExitCode {
-    match run() {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("error: {message}");
-            std::process::ExitCode::FAILURE
-        }
-    }
+    common::exit_code(run)
 }
 
 fn run() -> Result<(), String> {

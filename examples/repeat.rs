@@ -12,14 +12,10 @@ use htnc::explain::{Options, Parsimony, explain, observations};
 use htnc::logic::State;
 use htnc::{Hooks, Source, load, planner};
 
+mod common;
+
 fn main() -> std::process::ExitCode {
-    match run() {
-        Ok(()) => std::process::ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("error: {message}");
-            std::process::ExitCode::FAILURE
-        }
-    }
+    common::exit_code(run)
 }
 
 const USAGE: &str = "usage: repeat explain DOMAIN OBSERVATIONS [N] | repeat plan DOMAIN PROBLEMS [N]";
