@@ -17,13 +17,23 @@ fn inputs(target: &str) -> Vec<(String, Vec<u8>)> {
     let mut out = Vec::new();
     let own = [format!("fuzz/regressions/{target}"), format!("fuzz/seeds/{target}")];
     for dir in own.iter().map(String::as_str).chain(shared.iter().copied()) {
-        let Ok(entries) = std::fs::read_dir(common::root().join(dir)) else { continue };
-        for entry in entries {
-            let path = entry.expect("entry").path();
+        files_under(&common::root().join(dir), &mut out);
+    }
+    out
+}
+
+/// Every file under `dir` with its bytes, subfolders included, as libFuzzer reads a corpus
+/// folder (nothing if `dir` does not exist).
+fn files_under(dir: &std::path::Path, out: &mut Vec<(String, Vec<u8>)>) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for entry in entries {
+        let path = entry.expect("entry").path();
+        if path.is_dir() {
+            files_under(&path, out);
+        } else {
             out.push((path.display().to_string(), std::fs::read(&path).expect("read")));
         }
     }
-    out
 }
 
 #[test]
